@@ -1,0 +1,36 @@
+cmake_minimum_required(VERSION 3.25)
+project(dive_autopilot VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(DIVE_BUILD_TESTS "Build the unit and integration tests" ON)
+option(DIVE_BUILD_BENCH "Build the Google Benchmark targets" ON)
+option(DIVE_BUILD_DDS "Build the DDS layer, IDL types and services" ON)
+
+add_compile_options(-Wall -Wextra -Werror)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(spdlog REQUIRED)
+
+add_subdirectory(common)
+if(DIVE_BUILD_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/idl/CMakeLists.txt)
+  find_package(CycloneDDS REQUIRED)
+  add_subdirectory(idl)
+endif()
+add_subdirectory(services)
+
+if(DIVE_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(DIVE_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,24 @@
+# Pure core: model, control, supervision, sim (no DDS, no clock, no logging). Config loading is the edge.
+add_library(dive_core
+  model/dive_plane_model.cpp
+  model/disturbance.cpp
+  control/lyapunov.cpp
+  control/command_generator.cpp
+  control/l1_autopilot.cpp
+  sim/closed_loop.cpp
+  sim/metrics.cpp
+  sim/reproduction.cpp
+)
+target_include_directories(dive_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(dive_core PUBLIC Eigen3::Eigen)
+
+add_library(dive_config
+  config/param_reader.cpp
+  config/config_loader.cpp
+)
+target_include_directories(dive_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(dive_config PUBLIC dive_core yaml-cpp)
+
+if(DIVE_BUILD_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dds/CMakeLists.txt)
+  add_subdirectory(dds)
+endif()

@@ -1,0 +1,110 @@
+#include "config/config_loader.hpp"
+
+
+namespace dive::config {
+namespace {
+
+void read_bounds(ParamReader r, control::ProjectionBounds& b, double epsilon) {
+  r.number("lower", b.lower, -1e6, 1e6, "1");
+  r.number("upper", b.upper, -1e6, 1e6, "1");
+  b.epsilon = epsilon;
+  r.reject_unknown();
+}
+}  // namespace
+
+void read_plant(ParamReader r, model::PlantParams& p) {
+  r.number("length_ft", p.length_ft, 1.0, 2000.0, "ft");
+  r.number("speed_ftps", p.speed_ftps, 0.1, 100.0, "ft/s");
+  r.number("mass_slug", p.mass_slug, 1.0, 1e9, "slug");
+  r.number("rho_slugpft3", p.rho_slugpft3, 0.1, 10.0, "slug/ft^3");
+  r.number("gravity_ftps2", p.gravity_ftps2, 1.0, 100.0, "ft/s^2");
+  r.number("zg_minus_zb_ft", p.zg_minus_zb_ft, -100.0, 100.0, "ft");
+  r.number("iy_nd", p.iy_nd, 1e-9, 1.0, "1");
+  r.number("plane_limit_deg", p.plane_limit_deg, 0.1, 90.0, "deg");
+  r.number("plane_rate_limit_degps", p.plane_rate_limit_degps, 0.0, 1000.0, "deg/s");
+  auto c = r.child("coefficients");
+  auto& k = p.coeff;
+  for (auto [name, field] : {std::pair{"z_w", &k.z_w}, {"z_wdot", &k.z_wdot}, {"z_qdot", &k.z_qdot}, {"z_q", &k.z_q},
+                             {"z_bow", &k.z_bow}, {"z_stern", &k.z_stern}, {"m_w", &k.m_w}, {"m_wdot", &k.m_wdot},
+                             {"m_qdot", &k.m_qdot}, {"m_q", &k.m_q}, {"m_bow", &k.m_bow}, {"m_stern", &k.m_stern}})
+    c.number(name, *field, -1.0, 1.0, "1 (non-dimensional)");
+  c.reject_unknown();
+  auto n = r.child("nonlinear");
+  n.boolean("enabled", p.nonlinear.enabled);
+  n.boolean("as_force", p.nonlinear.as_force);
+  n.number("zn_ww", p.nonlinear.zn_ww, -1e9, 1e9, "see docs");
+  n.number("zn_qq", p.nonlinear.zn_qq, -1e9, 1e9, "see docs");
+  n.number("mn_ww", p.nonlinear.mn_ww, -1e9, 1e9, "see docs");
+  n.number("mn_qq", p.nonlinear.mn_qq, -1e9, 1e9, "see docs");
+  n.reject_unknown();
+  r.reject_unknown();
+}
+
+void read_disturbance(ParamReader r, model::DisturbanceParams& d) {
+  r.number("scale", d.scale, 0.0, 1000.0, "x paper level");
+  r.number("force_std_per_scale", d.force_std_per_scale, 0.0, 1e9, "slug ft/s^2");
+  r.number("moment_std_per_scale", d.moment_std_per_scale, 0.0, 1e12, "slug ft^2/s^2");
+  r.number("filter_pole_radps", d.filter_pole_radps, 1e-3, 1e4, "rad/s");
+  r.number("noise_sample_time_s", d.noise_sample_time_s, 1e-5, 1.0, "s");
+  r.unsigned_integer("seed", d.seed);
+  r.reject_unknown();
+}
+
+void read_autopilot(ParamReader r, control::L1Params& a, double& uncertainty_au) {
+  r.number("uncertainty_au", uncertainty_au, 1e-3, 100.0, "1");
+  auto m = r.child("reference_model");
+  m.number("omega1_radps", a.omega1_radps, 1e-4, 100.0, "rad/s");
+  m.number("zeta1", a.zeta1, 1e-3, 100.0, "1");
+  m.number("omega2_radps", a.omega2_radps, 1e-4, 100.0, "rad/s");
+  m.number("zeta2", a.zeta2, 1e-3, 100.0, "1");
+  m.reject_unknown();
+  r.number("gamma", a.gamma, 1e-6, 1e7, "1");
+  r.number("lyapunov_q", a.lyapunov_q, 1e-9, 1e9, "1");
+  r.number("filter_gain_kf", a.filter_gain_kf, 1e-6, 1e4, "1/s");
+  r.number("omega_initial", a.omega_initial, 1e-9, 1e6, "1");
+  r.number("plane_limit_deg", a.plane_limit_deg, 0.1, 90.0, "deg");
+  r.number("max_substep_s", a.max_substep_s, 1e-6, 0.1, "s");
+  r.boolean("predictor_uses_applied_input", a.predictor_uses_applied_input);
+  auto p = r.child("projection");
+  double eps = a.omega_bounds.epsilon;
+  p.number("epsilon", eps, 1e-12, 0.999999, "1");
+  read_bounds(p.child("omega"), a.omega_bounds, eps);
+  read_bounds(p.child("mu"), a.mu_bounds, eps);
+  read_bounds(p.child("sigma"), a.sigma_bounds, eps);
+  p.reject_unknown();
+  r.reject_unknown();
+}
+
+void read_command_generator(ParamReader r, control::CommandGeneratorParams& c) {
+  r.number("omega1_radps", c.omega1_radps, 1e-4, 100.0, "rad/s");
+  r.number("zeta1", c.zeta1, 1e-3, 100.0, "1");
+  r.number("omega2_radps", c.omega2_radps, 1e-4, 100.0, "rad/s");
+  r.number("zeta2", c.zeta2, 1e-3, 100.0, "1");
+  r.reject_unknown();
+}
+
+void validate(const sim::SimConfig& cfg) {
+  if (auto e = cfg.plant.validate(); !e.empty()) throw ConfigError("plant: " + e);
+  if (auto e = cfg.disturbance.validate(); !e.empty()) throw ConfigError("disturbance: " + e);
+  if (auto e = cfg.autopilot.validate(); !e.empty()) throw ConfigError("autopilot: " + e);
+  if (auto e = cfg.command.validate(); !e.empty()) throw ConfigError("command_generator: " + e);
+}
+
+sim::SimConfig load_sim_config(const std::string& dir) {
+  sim::SimConfig cfg;
+  const std::string plant_file = dir + "/plant.yaml";
+  ParamReader plant_root(load_yaml_file(plant_file, true), plant_file, "");
+  read_plant(plant_root.child("plant"), cfg.plant);
+  read_disturbance(plant_root.child("disturbance"), cfg.disturbance);
+  plant_root.reject_unknown();
+
+  const std::string ap_file = dir + "/autopilot.yaml";
+  ParamReader ap_root(load_yaml_file(ap_file, true), ap_file, "");
+  read_autopilot(ap_root.child("autopilot"), cfg.autopilot, cfg.scenario.uncertainty_au);
+  read_command_generator(ap_root.child("command_generator"), cfg.command);
+  ap_root.reject_unknown();
+  validate(cfg);
+  return cfg;
+}
+
+}  // namespace dive::config

@@ -1,0 +1,41 @@
+#include "control/command_generator.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace dive::control {
+
+std::string CommandGeneratorParams::validate() const {
+  std::ostringstream err;
+  for (auto [v, name] : {std::pair{omega1_radps, "omega1_radps"}, {omega2_radps, "omega2_radps"},
+                         {zeta1, "zeta1"}, {zeta2, "zeta2"}})
+    if (!(std::isfinite(v) && v > 0.0)) {
+      err << name << " must be a finite number > 0";
+      break;
+    }
+  return err.str();
+}
+
+CommandGenerator::CommandGenerator(const CommandGeneratorParams& p) {
+  // Denominator (s^2 + a1 s + b1)(s^2 + a2 s + b2) = s^4 + c3 s^3 + c2 s^2 + c1 s + c0.
+  const double a1 = 2 * p.zeta1 * p.omega1_radps, b1 = p.omega1_radps * p.omega1_radps;
+  const double a2 = 2 * p.zeta2 * p.omega2_radps, b2 = p.omega2_radps * p.omega2_radps;
+  const double c3 = a1 + a2, c2 = b1 + b2 + a1 * a2, c1 = a1 * b2 + a2 * b1, c0 = b1 * b2;
+  a_ << 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, -c0, -c1, -c2, -c3;
+  gain_ = c0;
+}
+
+double CommandGenerator::step(double target, double dt_s) {
+  const Eigen::Vector4d input(0, 0, 0, gain_ * target);
+  auto f = [&](const Eigen::Vector4d& x) -> Eigen::Vector4d { return a_ * x + input; };
+  const Eigen::Vector4d k1 = f(state_);
+  const Eigen::Vector4d k2 = f(state_ + 0.5 * dt_s * k1);
+  const Eigen::Vector4d k3 = f(state_ + 0.5 * dt_s * k2);
+  const Eigen::Vector4d k4 = f(state_ + dt_s * k3);
+  state_ += dt_s / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+  return state_(0);
+}
+
+void CommandGenerator::reset(double depth) { state_ = Eigen::Vector4d(depth, 0, 0, 0); }
+
+}  // namespace dive::control

@@ -1,0 +1,92 @@
+#pragma once
+// L1 adaptive dive-plane autopilot, paper eqs (16)-(32).
+// Controller units (see docs/reproduction.md, "Units"): x = (h ft, theta deg, h' ft/s, Q deg/s),
+// plane commands uc = (bow, stern) in degrees. Pure: measurement and dt in, command out.
+#include <Eigen/Dense>
+#include <array>
+#include <string>
+
+#include "control/projection.hpp"
+
+namespace dive::control {
+
+using Vector4 = Eigen::Vector4d;
+using Vector2 = Eigen::Vector2d;
+
+struct L1Params {
+  double omega1_radps = 0.1, zeta1 = 1.0;  // reference model Am, depth channel
+  double omega2_radps = 0.1, zeta2 = 1.0;  // reference model Am, pitch channel
+  double gamma = 1000.0;                   // adaptation gain
+  double lyapunov_q = 500.0;               // Q = q I4
+  double filter_gain_kf = 5.0;             // D(s) = 1/s, Kf = kf I
+  ProjectionBounds omega_bounds{1e-4, 20.0, 1e-4};
+  ProjectionBounds mu_bounds{-20.0, 20.0, 1e-4};
+  ProjectionBounds sigma_bounds{-20.0, 20.0, 1e-4};
+  double omega_initial = 1e-4;
+  double plane_limit_deg = 30.0;
+  double max_substep_s = 0.001;       // the law is integrated with RK4 sub-steps no longer than this
+  bool predictor_uses_applied_input = true;  // feed the predictor the saturated (applied) planes
+
+  [[nodiscard]] std::string validate() const;
+};
+
+// Everything the watchdog and operators need to judge the law (PX4 getRateControlStatus style).
+struct L1Status {
+  Vector4 predicted_state = Vector4::Zero();
+  double prediction_error_norm = 0.0;
+  Vector2 omega_hat = Vector2::Zero();
+  Vector2 mu_hat = Vector2::Zero();
+  Vector2 sigma_hat = Vector2::Zero();
+  std::array<bool, 6> at_bound{};  // omega1, omega2, mu1, mu2, sigma1, sigma2
+  Vector2 command_unsaturated_deg = Vector2::Zero();
+  Vector2 command_deg = Vector2::Zero();
+  bool bow_saturated = false, stern_saturated = false;
+  bool finite = true;
+  bool last_update_rejected = false;  // dt <= 0 or non-finite input: command held
+};
+
+class L1Autopilot {
+ public:
+  // nominal_input_deg: B0m, the design input matrix of (h'', Q') [ft/s^2, deg/s^2] w.r.t. planes [deg].
+  L1Autopilot(const L1Params& params, const Eigen::Matrix2d& nominal_input_deg);
+
+  // Initialises the predictor to the measured state (paper: x_hat(0) = x(0)); estimates to initial values.
+  void reset(const Vector4& state);
+  // Advances the law by dt_s with measurement x and reference y_r = (h_r ft, theta_r deg) held.
+  // Returns the saturated plane command in degrees. dt <= 0 or non-finite input leaves everything
+  // unchanged and returns the previous command (status().last_update_rejected).
+  Vector2 update(const Vector4& state, const Vector2& reference, double dt_s);
+
+  // Bumpless transfer: start from the plane angles another controller was applying.
+  void set_command(const Vector2& command_deg);
+
+  [[nodiscard]] const L1Status& status() const { return status_; }
+  [[nodiscard]] const Eigen::Matrix4d& lyapunov_p() const { return p_; }
+  [[nodiscard]] const Eigen::Matrix4d& reference_model() const { return am_; }
+  [[nodiscard]] const Eigen::Matrix2d& reference_gain() const { return kg_; }
+
+ private:
+  struct LawState {  // the law's continuous-time state, integrated together
+    Vector4 x_hat;
+    Vector2 omega, mu, sigma, uc;
+  };
+  LawState derivative(const LawState& z, const Vector4& x, double x_norm, const Vector2& yr) const;
+  void substep(const Vector4& x, double x_norm, const Vector2& yr, double h);
+  void clamp_estimates();
+  void fill_status(const Vector4& x);
+  [[nodiscard]] Vector2 saturate(const Vector2& u) const;
+
+  L1Params params_;
+  Eigen::Matrix4d am_;
+  Eigen::Matrix<double, 4, 2> bm_;
+  Eigen::Matrix4d p_;
+  Eigen::Matrix<double, 2, 4> bmt_p_;  // Bm^T P, precomputed
+  Eigen::Matrix2d kg_;
+  LawState z_{};
+  L1Status status_{};
+};
+
+// B0 in controller units from the plant's B0 in rad: heave row per degree, pitch row in deg/s^2 per deg.
+Eigen::Matrix2d input_matrix_in_controller_units(const Eigen::Matrix2d& input_matrix_rad);
+
+}  // namespace dive::control

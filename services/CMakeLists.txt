@@ -1,0 +1,6 @@
+add_subdirectory(dive-sim)
+foreach(svc dive-plant dive-autopilot dive-watchdog divectl dive-record dive-soak)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${svc}/CMakeLists.txt)
+    add_subdirectory(${svc})
+  endif()
+endforeach()
