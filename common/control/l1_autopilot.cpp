@@ -83,8 +83,12 @@ Vector2 L1Autopilot::saturate(const Vector2& u) const {
   return u.cwiseMax(-lim).cwiseMin(lim);
 }
 
-L1Autopilot::LawState L1Autopilot::derivative(const LawState& z, const Vector4& x, double x_norm,
+L1Autopilot::LawState L1Autopilot::derivative(const LawState& stage, const Vector4& x, double x_norm,
                                               const Vector2& yr) const {
+  // RK4 stages may step past a bound; the law only ever sees estimates inside the set (an Omega_hat
+  // stage below zero would turn the low-pass filter unstable).
+  LawState z = stage;
+  clamp_estimates(z);
   const Vector2 u_predictor = params_.predictor_uses_applied_input ? saturate(z.uc) : z.uc;
   const Vector2 estimated_input = z.omega.cwiseProduct(u_predictor) + z.mu * x_norm + z.sigma;
   const Vector4 x_tilde = z.x_hat - x;
@@ -117,14 +121,14 @@ void L1Autopilot::substep(const Vector4& x, double x_norm, const Vector2& yr, do
   z_.mu += h6 * (k1.mu + 2 * k2.mu + 2 * k3.mu + k4.mu);
   z_.sigma += h6 * (k1.sigma + 2 * k2.sigma + 2 * k3.sigma + k4.sigma);
   z_.uc += h6 * (k1.uc + 2 * k2.uc + 2 * k3.uc + k4.uc);
-  clamp_estimates();
+  clamp_estimates(z_);
 }
 
-void L1Autopilot::clamp_estimates() {
+void L1Autopilot::clamp_estimates(LawState& z) const {
   for (int i = 0; i < 2; ++i) {
-    z_.omega(i) = clamp_to_bounds(z_.omega(i), params_.omega_bounds);
-    z_.mu(i) = clamp_to_bounds(z_.mu(i), params_.mu_bounds);
-    z_.sigma(i) = clamp_to_bounds(z_.sigma(i), params_.sigma_bounds);
+    z.omega(i) = clamp_to_bounds(z.omega(i), params_.omega_bounds);
+    z.mu(i) = clamp_to_bounds(z.mu(i), params_.mu_bounds);
+    z.sigma(i) = clamp_to_bounds(z.sigma(i), params_.sigma_bounds);
   }
 }
 

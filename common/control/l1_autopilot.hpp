@@ -72,7 +72,7 @@ class L1Autopilot {
   };
   LawState derivative(const LawState& z, const Vector4& x, double x_norm, const Vector2& yr) const;
   void substep(const Vector4& x, double x_norm, const Vector2& yr, double h);
-  void clamp_estimates();
+  void clamp_estimates(LawState& z) const;
   void fill_status(const Vector4& x);
   [[nodiscard]] Vector2 saturate(const Vector2& u) const;
 

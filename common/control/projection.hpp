@@ -23,7 +23,10 @@ inline double projection_convex(double p, const ProjectionBounds& b) {
 
 // Proj(p, f): f inside the inner set or when f points inwards, else f scaled by (1 - c(p)),
 // which is zero on the bound, so the continuous-time estimate never leaves [lower, upper].
+// Outside the outer set (possible inside an RK4 stage) p is treated as on the bound: the outward
+// component is removed but no (1 - c) < 0 reversal is applied, which would make the law stiff.
 inline double project(double p, double f, const ProjectionBounds& b) {
+  p = std::clamp(p, b.lower, b.upper);
   const double c = projection_convex(p, b);
   const double gradient = (p - b.centre());  // sign of dc/dp
   if (c <= 0.0 || gradient * f <= 0.0) return f;

@@ -1,0 +1,124 @@
+// Reader<T>: receives samples of T from a Topic<T>.
+#pragma once
+
+#include "dds/entity.hpp"
+#include "dds/participant.hpp"
+#include "dds/qos.hpp"
+#include "dds/status.hpp"
+#include "dds/topic.hpp"
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace dive::dds {
+
+enum class InstanceState { Alive, NotAliveDisposed, NotAliveNoWriters };
+
+struct SampleInfo {
+  // False for an "invalid sample": only the key fields are set and it merely reports an
+  // instance state change (its writers were deleted, lost liveliness, or disposed it).
+  bool valid_data = false;
+  InstanceState instance_state = InstanceState::Alive;
+  std::int64_t source_timestamp_ns = 0;  // set by the writer at write()
+  std::uint64_t instance_handle = 0;
+  std::uint64_t publication_handle = 0;  // the writer's Entity::instance_handle()
+};
+
+template <typename T>
+struct Sample {
+  T data;
+  SampleInfo info;
+};
+
+// The type-independent part; use Reader<T>.
+class ReaderBase : public Entity {
+ public:
+  [[nodiscard]] DeadlineMissed requested_deadline_missed() const;
+  [[nodiscard]] LivelinessChanged liveliness_changed() const;
+  [[nodiscard]] Matched subscription_matched() const;
+  [[nodiscard]] IncompatibleQos requested_incompatible_qos() const;
+  [[nodiscard]] SampleLost sample_lost() const;
+
+  // True once at least `count` writers are matched, false on timeout.
+  bool wait_for_writers(std::size_t count, Duration timeout) const;
+  // True once an unread sample (valid or not) is in the reader, false on timeout.
+  bool wait_for_data(Duration timeout) const;
+
+  [[nodiscard]] const std::string& topic_name() const noexcept { return topic_name_; }
+
+ protected:
+  ReaderBase(const Participant& participant, dds_entity_t topic, std::string topic_name,
+             const QosProfile& profile);
+  // dds_take (take = true) or dds_read into caller-owned samples; returns the count.
+  std::size_t fetch(bool take, void** samples, std::vector<SampleInfo>& infos, std::size_t max) const;
+
+ private:
+  std::string topic_name_;
+};
+
+template <FlatSample T>
+class Reader : public ReaderBase {
+ public:
+  static constexpr std::size_t kBatch = 32;
+
+  Reader(const Participant& participant, const Topic<T>& topic, const QosProfile& profile)
+      : ReaderBase(participant, topic.handle(), topic.name(), profile) {}
+
+  // Removes up to `max` samples, oldest first per instance, including invalid ones.
+  std::vector<Sample<T>> take_samples(std::size_t max = kBatch) const { return fetch_samples(true, max); }
+  // As take_samples but leaves them in the reader (marked read).
+  std::vector<Sample<T>> read_samples(std::size_t max = kBatch) const { return fetch_samples(false, max); }
+
+  // Removes up to `max` samples and returns the valid ones.
+  std::vector<T> take(std::size_t max = kBatch) const { return valid_only(fetch_samples(true, max)); }
+  std::vector<T> read(std::size_t max = kBatch) const { return valid_only(fetch_samples(false, max)); }
+
+  // Removes everything the reader holds and returns the newest valid sample, if any.
+  std::optional<T> take_latest() const {
+    std::optional<T> latest;
+    while (true) {
+      auto batch = fetch_samples(true, kBatch);
+      for (auto& s : batch) {
+        if (s.info.valid_data) {
+          latest = s.data;
+        }
+      }
+      if (batch.size() < kBatch) {
+        return latest;
+      }
+    }
+  }
+
+ private:
+  std::vector<Sample<T>> fetch_samples(bool take, std::size_t max) const {
+    std::vector<T> data(max);  // value-initialised: DDS deserialises into these
+    std::vector<void*> ptrs(max);
+    for (std::size_t i = 0; i < max; ++i) {
+      ptrs[i] = &data[i];
+    }
+    std::vector<SampleInfo> infos;
+    const std::size_t n = fetch(take, ptrs.data(), infos, max);
+    std::vector<Sample<T>> out;
+    out.reserve(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      out.push_back(Sample<T>{data[i], infos[i]});
+    }
+    return out;
+  }
+
+  static std::vector<T> valid_only(const std::vector<Sample<T>>& samples) {
+    std::vector<T> out;
+    out.reserve(samples.size());
+    for (const auto& s : samples) {
+      if (s.info.valid_data) {
+        out.push_back(s.data);
+      }
+    }
+    return out;
+  }
+};
+
+}  // namespace dive::dds

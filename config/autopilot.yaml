@@ -1,0 +1,27 @@
+# L1 adaptive autopilot: Lee & Singh (2014) eqs (16)-(33), paper's values.
+# Controller units: x = (h ft, theta deg, h' ft/s, Q deg/s), planes in degrees (docs/reproduction.md).
+autopilot:
+  uncertainty_au: 1.6         # design matrix B0m = au * B0
+  reference_model:            # Am = [0 I; -diag(w^2) -diag(2 zeta w)]
+    omega1_radps: 0.1
+    zeta1: 1.0
+    omega2_radps: 0.1
+    zeta2: 1.0
+  gamma: 1000.0               # adaptation gain
+  lyapunov_q: 500.0           # Q = q I4 in P Am + Am^T P = -Q
+  filter_gain_kf: 5.0         # low-pass D(s) = kf / s
+  omega_initial: 1.0e-4       # Omega_hat(0) = 1e-4 I
+  plane_limit_deg: 30.0
+  max_substep_s: 0.001        # RK4 sub-step of the law between samples
+  predictor_uses_applied_input: true
+  projection:
+    epsilon: 1.0e-4
+    omega: {lower: 1.0e-4, upper: 20.0}
+    mu: {lower: -20.0, upper: 20.0}
+    sigma: {lower: -20.0, upper: 20.0}
+
+command_generator:            # eq (33): (s^2 + 2 zeta1 w1 s + w1^2)(s^2 + 2 zeta2 w2 s + w2^2)
+  omega1_radps: 0.1
+  zeta1: 1.0
+  omega2_radps: 0.1
+  zeta2: 1.0

@@ -1,0 +1,50 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<!--
+  Cyclone DDS 0.10 configuration for the dive-plane autopilot.
+  Select it with   CYCLONEDDS_URI=file:///path/to/config/cyclonedds.xml
+  (tests/dds sets it for dds_layer_test; docker/ mounts it into the services).
+
+  One file for both places it runs:
+  - docker compose bridge network: the interface is picked automatically (the container's eth0),
+    and participants find each other by SPDP multicast, which a Linux bridge forwards.
+  - one host, loopback only (CI, laptops without a network): export DIVE_DDS_AUTODETERMINE=false
+    DIVE_DDS_INTERFACE=lo. Cyclone disables multicast on lo, so discovery falls back to the unicast
+    peer list below (localhost, participant indices 0..MaxAutoParticipantIndex).
+  Participants in one process (as in dds_layer_test) match locally and need neither.
+
+  Values may reference environment variables as ${NAME:-default}; CYCLONEDDS_URI may append XML
+  fragments that override this file, e.g. "file://.../cyclonedds.xml,<Tracing><Verbosity>config</Verbosity></Tracing>".
+-->
+<CycloneDDS xmlns="https://cdds.io/config"
+            xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
+            xsi:schemaLocation="https://cdds.io/config https://raw.githubusercontent.com/eclipse-cyclonedds/cyclonedds/releases/0.10.x/etc/cyclonedds.xsd">
+  <Domain Id="any">
+    <General>
+      <Interfaces>
+        <!-- name is only used when autodetermine is false -->
+        <NetworkInterface autodetermine="${DIVE_DDS_AUTODETERMINE:-true}" name="${DIVE_DDS_INTERFACE:-}"
+                          priority="default" multicast="default" />
+      </Interfaces>
+      <AllowMulticast>default</AllowMulticast>
+      <MaxMessageSize>65500B</MaxMessageSize>
+    </General>
+    <Discovery>
+      <!-- A fixed index per process (auto: first free one) gives predictable unicast ports, so
+           the localhost peer list can reach every process on the host. Ports stay below 65535 for
+           domain ids up to 230 with 20 indices. -->
+      <ParticipantIndex>auto</ParticipantIndex>
+      <MaxAutoParticipantIndex>20</MaxAutoParticipantIndex>
+      <Peers>
+        <Peer address="localhost" />
+      </Peers>
+      <!-- How long a silent remote participant (a crashed or killed service) is kept; the default
+           is 10 s. Writers with automatic liveliness stay "alive" that long after a crash, which
+           is why the command writers use manual_by_topic liveliness (config/qos.yaml). -->
+      <LeaseDuration>2 s</LeaseDuration>
+    </Discovery>
+    <Tracing>
+      <Verbosity>${CYCLONEDDS_VERBOSITY:-warning}</Verbosity>
+      <OutputFile>stderr</OutputFile>
+    </Tracing>
+  </Domain>
+</CycloneDDS>

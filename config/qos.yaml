@@ -1,0 +1,117 @@
+# DDS QoS profiles, one per topic (loaded by dive::dds::load_qos_profiles, common/dds/qos_config.hpp).
+# A profile is used for the topic and for its readers and writers alike, so requested and offered
+# QoS always match. Keys (all optional; unknown keys and values are rejected):
+#   reliability: reliable | best_effort      max_blocking_s: [0, 60]
+#   history: keep_last | keep_all            depth: [1, 100000] (keep_last only)
+#   durability: volatile | transient_local
+#   deadline_s: [0, 3600], 0 = infinite      (requested by readers, offered by writers)
+#   liveliness: automatic | manual_by_participant | manual_by_topic    lease_s: [0, 3600], 0 = infinite
+#   ownership: shared | exclusive            strength: [0, 2147483647] (writers only)
+#   base: <profile>                          start from another profile, then override keys
+#
+# Deadlines must exceed the slowest control period with margin: at the default 10 Hz the period is
+# 0.1 s, so a 0.1 s deadline would fire on ordinary jitter; 0.25 s is 2.5 periods at 10 Hz.
+#
+# Exclusive ownership on the command topic: what Cyclone DDS 0.10 actually does, read from its
+# reader history cache (src/core/ddsc/src/dds_rhc_default.c) and pinned by tests/dds/ownership_test.cpp:
+# - a reader keeps, per instance (vehicle), the current owner writer; a sample from another
+#   writer is dropped (counted as SAMPLE_LOST) unless that writer is stronger;
+# - the owner is released, and the next sample from ANY matched writer (even a weaker one) is
+#   accepted and makes that writer the owner, when
+#     * the owner loses liveliness (its lease expires: it is treated as unregistered),
+#     * the owner unregisters the instance or is deleted (process exit included),
+#     * the reader's deadline for the instance expires -- BUT every arriving sample renews that
+#       deadline, including the dropped samples of weaker writers, so a backup that keeps writing
+#       faster than deadline_s never gets in this way (and the reader reports no deadline miss);
+# - a stronger writer takes ownership back with its next sample, immediately.
+# Hence failover rests on liveliness: "command" (the L1 autopilot, strength 20) is
+# manual_by_topic with a 0.5 s lease, so within 0.5 s of its control loop stalling or its process
+# dying the watchdog's always-writing "command_backup" (strength 10) owns the plant. For the same
+# reason the watchdog cannot see a stalled autopilot as a deadline miss on the command topic while
+# its own backup writes there: it watches liveliness_changed on that topic and the deadline of
+# autopilot_status, which only the autopilot writes. A live but diverging autopilot keeps
+# ownership: for that the watchdog writes with "command_override" (strength 30), and unregisters
+# that instance (Writer::unregister_instance) to hand control back after an operator resume.
+#
+# Transient-local data lives in the writer (Cyclone has no durability service for this): a late
+# joiner gets the last reference or event only while the process that wrote it is running.
+
+profiles:
+  state:                       # plant -> autopilot, watchdog, CLI, recorder
+    reliability: reliable
+    max_blocking_s: 0.1
+    history: keep_last
+    depth: 4                   # a short burst survives a slow reader; controllers take the latest
+    durability: volatile
+    deadline_s: 0.25
+    liveliness: automatic
+    lease_s: 1.0
+    ownership: shared
+
+  command:                     # L1 autopilot -> plant (hydroplane commands)
+    reliability: reliable
+    max_blocking_s: 0.1
+    history: keep_last
+    depth: 4
+    durability: volatile       # a stale command must never reach a restarted plant
+    deadline_s: 0.25
+    # manual_by_topic rather than automatic: with automatic liveliness Cyclone's own threads keep
+    # a writer alive as long as its process (and, remotely, its participant lease, 10 s by
+    # default) is, so a hung control loop would still look alive. With manual_by_topic the writer
+    # is alive only while the loop writes (each write asserts liveliness), so a stalled loop loses
+    # liveliness and ownership after lease_s, independently of the deadline.
+    liveliness: manual_by_topic
+    lease_s: 0.5
+    ownership: exclusive
+    strength: 20
+
+  command_backup:              # watchdog's backup controller: takes over when "command" goes quiet
+    base: command
+    strength: 10
+
+  command_override:            # watchdog forcing BACKUP/SAFE over a live but diverging autopilot
+    base: command
+    strength: 30
+
+  reference:                   # CLI -> autopilot (depth requests)
+    reliability: reliable
+    max_blocking_s: 0.1
+    history: keep_last
+    depth: 1                   # only the latest request matters, also for a late joiner
+    durability: transient_local
+    deadline_s: 0              # sporadic
+    liveliness: automatic
+    lease_s: 0
+    ownership: shared
+
+  autopilot_status:            # autopilot -> watchdog, CLI, recorder (one per control step)
+    reliability: reliable
+    max_blocking_s: 0.1
+    history: keep_last
+    depth: 4
+    durability: volatile
+    deadline_s: 0.25           # only the autopilot writes it: a miss means the autopilot stalled
+    liveliness: automatic
+    lease_s: 0
+    ownership: shared
+
+  supervisor_event:            # watchdog -> everyone (mode changes with reason codes)
+    reliability: reliable
+    max_blocking_s: 0.1
+    history: keep_last
+    depth: 8                   # a late joiner replays the last few changes and ends on the current mode
+    durability: transient_local
+    deadline_s: 0
+    liveliness: automatic
+    lease_s: 0
+    ownership: shared
+
+  operator_request:            # CLI -> watchdog (`divectl resume`)
+    reliability: reliable
+    max_blocking_s: 0.1
+    history: keep_all          # never drop a request
+    durability: volatile       # a watchdog started later must not act on an old resume
+    deadline_s: 0
+    liveliness: automatic
+    lease_s: 0
+    ownership: shared

@@ -1,0 +1,2 @@
+plant:
+  length_ft: [unclosed

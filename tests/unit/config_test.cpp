@@ -1,0 +1,73 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "config/config_loader.hpp"
+
+using dive::config::ConfigError;
+using dive::config::load_sim_config;
+
+namespace {
+std::string write_config(const std::string& name, const std::string& plant, const std::string& autopilot) {
+  const auto dir = std::filesystem::temp_directory_path() / ("dive_config_test_" + name);
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "plant.yaml") << plant;
+  std::ofstream(dir / "autopilot.yaml") << autopilot;
+  return dir.string();
+}
+
+std::string error_of(const std::string& dir) {
+  try {
+    load_sim_config(dir);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(Config, ShippedFilesLoadWithThePapersValues) {
+  const auto cfg = load_sim_config(DIVE_CONFIG_DIR);
+  EXPECT_DOUBLE_EQ(cfg.plant.length_ft, 286.0);
+  EXPECT_DOUBLE_EQ(cfg.autopilot.gamma, 1000.0);
+  EXPECT_DOUBLE_EQ(cfg.scenario.uncertainty_au, 1.6);
+  EXPECT_DOUBLE_EQ(cfg.autopilot.mu_bounds.upper, 20.0);
+}
+
+TEST(Config, OutOfRangeValueNamesTheKeyAndRange) {
+  const auto msg = error_of(write_config("range", "plant:\n  plane_limit_deg: 120\n", ""));
+  EXPECT_NE(msg.find("plant.plane_limit_deg"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("[0.1, 90]"), std::string::npos) << msg;
+}
+
+TEST(Config, WrongTypeNamesTheKey) {
+  const auto msg = error_of(write_config("type", "", "autopilot:\n  gamma: lots\n"));
+  EXPECT_NE(msg.find("autopilot.gamma"), std::string::npos) << msg;
+}
+
+TEST(Config, NanIsRejected) {
+  const auto msg = error_of(write_config("nan", "", "autopilot:\n  filter_gain_kf: .nan\n"));
+  EXPECT_NE(msg.find("autopilot.filter_gain_kf"), std::string::npos) << msg;
+}
+
+TEST(Config, UnknownKeyIsRejected) {
+  const auto msg = error_of(write_config("unknown", "plant:\n  lenght_ft: 300\n", ""));
+  EXPECT_NE(msg.find("plant.lenght_ft"), std::string::npos) << msg;
+}
+
+TEST(Config, NestedKeyNamesItsFullPath) {
+  const auto msg =
+      error_of(write_config("nested", "", "autopilot:\n  projection:\n    mu: {lower: -20, upper: abc}\n"));
+  EXPECT_NE(msg.find("autopilot.projection.mu.upper"), std::string::npos) << msg;
+}
+
+TEST(Config, CrossFieldValidationRuns) {
+  const auto msg = error_of(write_config("cross", "", "autopilot:\n  projection:\n    sigma: {lower: 5, upper: 1}\n"));
+  EXPECT_NE(msg.find("sigma"), std::string::npos) << msg;
+}
+
+TEST(Config, MissingDirectoryMeansDefaults) {
+  const auto cfg = load_sim_config("/nonexistent/dive/config");
+  EXPECT_DOUBLE_EQ(cfg.plant.speed_ftps, 8.43);
+}
