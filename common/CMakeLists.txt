@@ -22,3 +22,10 @@ target_link_libraries(dive_config PUBLIC dive_core yaml-cpp)
 if(DIVE_BUILD_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dds/CMakeLists.txt)
   add_subdirectory(dds)
 endif()
+
+# Service edge: wire adapters and service settings (needs the generated IDL types).
+if(TARGET dive_dds)
+  add_library(dive_node node/wire.cpp node/service_config.cpp node/cli_options.cpp)
+  target_include_directories(dive_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(dive_node PUBLIC dive_core dive_config dive_dds spdlog::spdlog CLI11::CLI11)
+endif()

@@ -1,0 +1,3 @@
+add_executable(dive-autopilot main.cpp reference_gate.cpp)
+target_link_libraries(dive-autopilot PRIVATE dive_node)
+install(TARGETS dive-autopilot RUNTIME DESTINATION bin)

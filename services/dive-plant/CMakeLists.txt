@@ -1,0 +1,3 @@
+add_executable(dive-plant main.cpp)
+target_link_libraries(dive-plant PRIVATE dive_node)
+install(TARGETS dive-plant RUNTIME DESTINATION bin)

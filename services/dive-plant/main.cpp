@@ -1,0 +1,175 @@
+// dive-plant: the vehicle emulator. Steps the nonlinear model, applies the received hydroplane
+// command (saturated; non-finite rejected; none for command_timeout_s -> safe angles), adds the
+// disturbance, publishes the state. --mode realtime (monotonic absolute deadlines) or lockstep
+// (advance one step only when the command answering the current step has arrived).
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <numbers>
+#include <thread>
+
+#include "config/config_loader.hpp"
+#include "dds/dive_topics.hpp"
+#include "dds/reader.hpp"
+#include "dds/shutdown.hpp"
+#include "dds/strings.hpp"
+#include "dds/waitset.hpp"
+#include "dds/writer.hpp"
+#include "model/plane_actuator.hpp"
+#include "node/cli_options.hpp"
+#include "node/service_config.hpp"
+#include "node/wire.hpp"
+
+namespace {
+using Clock = std::chrono::steady_clock;
+constexpr double kRadPerDeg = std::numbers::pi / 180.0;
+
+struct Plant {
+  dive::model::DivePlaneModel model;
+  dive::model::DisturbanceGenerator disturbance;
+  dive::model::PlaneActuator actuator;
+  dive::model::PlantState state{};
+  std::uint64_t step = 0;
+  double dt_s;
+  void advance(const dive::model::PlaneAngles& command) {
+    const auto applied = actuator.apply(command, dt_s);
+    state = model.step_rk4(state, applied, disturbance.next(dt_s), dt_s);
+    ++step;
+  }
+};
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"dive-plant: dive-plane vehicle emulator on DDS"};
+  dive::node::CommonOptions common;
+  dive::node::add_common_options(app, common);
+  std::string mode;
+  std::optional<double> rate_hz, multiplier, disturbance;
+  std::optional<std::uint64_t> seed, max_steps;
+  app.add_option("--mode", mode, "realtime | lockstep (default from services.yaml)")
+      ->check(CLI::IsMember({"realtime", "lockstep"}));
+  app.add_option("--rate-hz", rate_hz, "Step rate")->check(CLI::Range(1.0, 1000.0));
+  app.add_option("--time-multiplier", multiplier, "Realtime: simulated s per wall s")->check(CLI::Range(0.01, 1000.0));
+  app.add_option("--disturbance", disturbance, "Disturbance scale (Table 5: 1, 5, 10)")->check(CLI::Range(0.0, 1000.0));
+  app.add_option("--seed", seed, "Disturbance seed");
+  app.add_option("--max-steps", max_steps, "Stop after this many steps (0 = run until signalled)");
+  CLI11_PARSE(app, argc, argv);
+  dive::node::apply_logging(common);
+
+  try {
+    auto sim_cfg = dive::config::load_sim_config(common.config_dir);
+    auto svc = dive::node::load_service_config(common.config_dir).plant;
+    if (!mode.empty()) svc.mode = mode;
+    if (rate_hz) svc.rate_hz = *rate_hz;
+    if (multiplier) svc.time_multiplier = *multiplier;
+    if (disturbance) sim_cfg.disturbance.scale = *disturbance;
+    if (seed) sim_cfg.disturbance.seed = *seed;
+    const bool lockstep = svc.mode == "lockstep";
+    const auto& pp = sim_cfg.plant;
+    Plant plant{dive::model::DivePlaneModel(pp), dive::model::DisturbanceGenerator(sim_cfg.disturbance),
+                dive::model::PlaneActuator(pp.plane_limit_deg * kRadPerDeg, pp.plane_rate_limit_degps * kRadPerDeg),
+                {}, 0, 1.0 / svc.rate_hz};
+    plant.state.depth_ft = svc.initial_depth_m * dive::node::kFtPerM;
+    const dive::model::PlaneAngles safe{svc.safe_bow_deg * kRadPerDeg, svc.safe_stern_deg * kRadPerDeg};
+
+    namespace dds = dive::dds;
+    const auto qos = dds::load_qos_profiles(common.config_dir + "/qos.yaml");
+    dds::Participant participant(common.domain);
+    auto state_topic = dds::make_topic<dive_VehicleState>(participant, qos);
+    auto command_topic = dds::make_topic<dive_HydroplaneCommand>(participant, qos);
+    dds::Writer<dive_VehicleState> state_writer(participant, state_topic, dds::profile_for<dive_VehicleState>(qos));
+    dds::Reader<dive_HydroplaneCommand> command_reader(participant, command_topic,
+                                                      dds::profile_for<dive_HydroplaneCommand>(qos));
+    dds::WaitSet waitset(participant);
+    dds::ReadCondition command_ready(command_reader);
+    waitset.attach(command_ready);
+    dds::ShutdownSignal shutdown(waitset);
+
+    spdlog::info("dive-plant: vehicle '{}' domain {} mode {} at {} Hz (dt {} s), disturbance {}x", common.vehicle_id,
+                 common.domain, svc.mode, svc.rate_hz, plant.dt_s, sim_cfg.disturbance.scale);
+
+    dive_VehicleState out{};
+    dds::set_string(out.vehicle_id, common.vehicle_id);
+    std::uint64_t seq = 0;
+    auto publish = [&] {
+      dive::node::fill_vehicle_state(out, plant.state, plant.actuator.angles(), pp.speed_ftps);
+      out.step = plant.step;
+      out.sim_time_s = static_cast<double>(plant.step) * plant.dt_s;
+      out.seq = ++seq;
+      out.stamp_ns = dds::wall_clock_ns();
+      state_writer.write(out);
+    };
+
+    dive::model::PlaneAngles command = safe;
+    auto last_valid_command = Clock::now();
+    std::uint64_t rejected = 0, overruns = 0, timeouts = 0;
+    bool timed_out = true;
+    // Takes every pending command; returns true if one answering `step` (lockstep) arrived.
+    auto take_commands = [&](std::uint64_t step) {
+      bool answered = false;
+      for (const auto& c : command_reader.take()) {
+        if (dds::get_string(c.vehicle_id) != common.vehicle_id) continue;
+        if (!dive::node::finite(c)) {
+          ++rejected;
+          spdlog::warn("rejected non-finite command from '{}' (seq {}), {} so far", dds::get_string(c.source_id), c.seq,
+                       rejected);
+          continue;
+        }
+        command = {c.bow_rad, c.stern_rad};
+        last_valid_command = Clock::now();
+        if (timed_out) spdlog::info("commands from '{}' resumed", dds::get_string(c.source_id));
+        timed_out = false;
+        answered |= c.step == step;
+      }
+      return answered;
+    };
+    auto apply_timeout = [&] {
+      const double age = std::chrono::duration<double>(Clock::now() - last_valid_command).count();
+      if (!timed_out && age > svc.command_timeout_s) {
+        timed_out = true;
+        ++timeouts;
+        spdlog::warn("no valid command for {:.3f} s: planes to safe angles", age);
+      }
+      if (timed_out) command = safe;
+    };
+
+    const auto resend = std::chrono::duration<double>(svc.lockstep_resend_s);
+    const auto period = std::chrono::duration_cast<Clock::duration>(
+        std::chrono::duration<double>(plant.dt_s / svc.time_multiplier));
+    auto next = Clock::now() + period;
+    publish();
+    while (!shutdown.requested() && !(max_steps && *max_steps > 0 && plant.step >= *max_steps)) {
+      if (lockstep) {
+        // Wait for the command answering this step; republish for late joiners.
+        bool answered = take_commands(plant.step);
+        while (!answered && !shutdown.requested()) {
+          waitset.wait(std::chrono::duration_cast<dds::Duration>(resend));
+          answered = take_commands(plant.step);
+          if (!answered) publish();
+        }
+        if (!answered) break;
+      } else {
+        std::this_thread::sleep_until(next);  // absolute deadline: no drift
+        next += period;
+        if (Clock::now() > next) {  // overran a whole period: count it, do not try to catch up
+          ++overruns;
+          next = Clock::now() + period;
+        }
+        take_commands(plant.step);
+        apply_timeout();
+      }
+      plant.advance(command);
+      publish();
+    }
+    spdlog::info("dive-plant: stopped after {} steps ({:.1f} s simulated), {} overruns, {} rejected commands, "
+                 "{} command timeouts",
+                 plant.step, plant.step * plant.dt_s, overruns, rejected, timeouts);
+  } catch (const dive::config::ConfigError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    spdlog::error("dive-plant: {}", e.what());
+    return 1;
+  }
+  return 0;
+}

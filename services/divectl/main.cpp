@@ -1,0 +1,228 @@
+// divectl: the operator's CLI. Exit codes: 0 ok/settled, 1 timed out, 2 usage or bad value,
+// 3 no autopilot discovered.
+//   divectl depth 30 [--unit ft|m] [--wait] [--timeout-s 300] [--json]
+//   divectl watch [--once] [--json] [--rate-hz N]
+//   divectl status [--json]
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <numbers>
+
+#include "dds/dive_topics.hpp"
+#include "dds/reader.hpp"
+#include "dds/shutdown.hpp"
+#include "dds/strings.hpp"
+#include "dds/waitset.hpp"
+#include "dds/writer.hpp"
+#include "node/cli_options.hpp"
+#include "node/service_config.hpp"
+#include "node/wire.hpp"
+#include "sim/metrics.hpp"
+
+namespace {
+namespace dds = dive::dds;
+using Clock = std::chrono::steady_clock;
+constexpr int kOk = 0, kTimedOut = 1, kUsage = 2, kNoAutopilot = 3;
+constexpr double kDegPerRad = 180.0 / std::numbers::pi;
+
+struct Session {
+  dds::QosProfiles qos;
+  dds::Participant participant;
+  dds::Topic<dive_VehicleState> state_topic;
+  dds::Reader<dive_VehicleState> state_reader;
+  explicit Session(const dive::node::CommonOptions& o)
+      : qos(dds::load_qos_profiles(o.config_dir + "/qos.yaml")),
+        participant(o.domain),
+        state_topic(dds::make_topic<dive_VehicleState>(participant, qos)),
+        state_reader(participant, state_topic, dds::profile_for<dive_VehicleState>(qos)) {}
+};
+
+nlohmann::json state_json(const dive_VehicleState& s) {
+  return {{"vehicle_id", dds::get_string(s.vehicle_id)}, {"step", s.step}, {"sim_time_s", s.sim_time_s},
+          {"depth_m", s.depth_m}, {"pitch_deg", s.pitch_rad * kDegPerRad}, {"heave_velocity_mps", s.heave_velocity_mps},
+          {"depth_rate_mps", s.depth_rate_mps}, {"pitch_rate_degps", s.pitch_rate_radps * kDegPerRad},
+          {"bow_deg", s.bow_applied_rad * kDegPerRad}, {"stern_deg", s.stern_applied_rad * kDegPerRad}};
+}
+
+int depth_command(const dive::node::CommonOptions& o, double value, const std::string& unit, bool wait,
+                  double timeout_s, bool json) {
+  const auto cfg = dive::node::load_service_config(o.config_dir);
+  const double target_m = unit == "ft" ? value * dive::node::kMPerFt : value;
+  if (!std::isfinite(target_m) || target_m < cfg.autopilot.min_depth_m || target_m > cfg.autopilot.max_depth_m) {
+    std::cerr << "divectl: depth " << value << " " << unit << " is outside the operating range ["
+              << cfg.autopilot.min_depth_m << ", " << cfg.autopilot.max_depth_m << "] m\n";
+    return kUsage;
+  }
+  Session s(o);
+  auto ref_topic = dds::make_topic<dive_DepthReference>(s.participant, s.qos);
+  dds::Writer<dive_DepthReference> writer(s.participant, ref_topic, dds::profile_for<dive_DepthReference>(s.qos));
+  const auto discovery = std::chrono::duration_cast<dds::Duration>(
+      std::chrono::duration<double>(cfg.cli.discovery_timeout_s));
+  if (!writer.wait_for_readers(1, discovery)) {
+    std::cerr << "divectl: no autopilot discovered on domain " << o.domain << " within "
+              << cfg.cli.discovery_timeout_s << " s\n";
+    return kNoAutopilot;
+  }
+  s.state_reader.take();  // only states after the request count
+  dive_DepthReference ref{};
+  dds::set_string(ref.vehicle_id, o.vehicle_id);
+  ref.stamp_ns = dds::wall_clock_ns();
+  ref.request_id = static_cast<std::uint64_t>(ref.stamp_ns);
+  ref.seq = 1;
+  ref.target_depth_m = target_m;
+  writer.write(ref);
+  if (!json) std::cout << "requested depth " << target_m << " m (" << target_m * dive::node::kFtPerM << " ft)\n";
+  if (!wait) {
+    writer.wait_for_acks(discovery);
+    return kOk;
+  }
+  // Metrics in the paper's units (ft, deg) from the state stream, time from the first state after the request.
+  const double target_ft = target_m * dive::node::kFtPerM;
+  dive::sim::MetricsAccumulator metrics(target_ft, cfg.cli.settle_band, 90.0);
+  dds::WaitSet ws(s.participant);
+  dds::ReadCondition ready(s.state_reader);
+  ws.attach(ready);
+  dds::ShutdownSignal shutdown(ws);
+  std::optional<double> t0;
+  double last_outside = 0.0, now_sim = 0.0;
+  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
+  auto last_print = Clock::now();
+  const double band_ft = cfg.cli.settle_band * std::abs(target_ft);
+  while (Clock::now() < deadline && !shutdown.requested()) {
+    ws.wait(std::chrono::milliseconds(200));
+    for (const auto& st : s.state_reader.take(256)) {
+      if (dds::get_string(st.vehicle_id) != o.vehicle_id) continue;
+      if (!t0) t0 = st.sim_time_s;
+      if (st.sim_time_s < now_sim) continue;  // a republished step
+      now_sim = st.sim_time_s;
+      const double t = st.sim_time_s - *t0, h_ft = st.depth_m * dive::node::kFtPerM;
+      metrics.add(t, h_ft, target_ft, st.pitch_rad * kDegPerRad, st.bow_applied_rad * kDegPerRad,
+                  st.stern_applied_rad * kDegPerRad);
+      if (std::abs(h_ft - target_ft) > band_ft) last_outside = t;
+    }
+    const double t = t0 ? now_sim - *t0 : 0.0;
+    if (t0 && t - last_outside >= cfg.cli.settle_hold_s) {
+      const auto m = metrics.finish(t, cfg.cli.settle_hold_s);
+      if (json) {
+        std::cout << nlohmann::json{{"settled", true}, {"settling_time_s", m.settling_time_s},
+                                    {"max_bow_deg", m.max_bow_deg}, {"max_stern_deg", m.max_stern_deg},
+                                    {"max_pitch_deg", m.max_pitch_deg}, {"final_depth_m", m.final_depth_ft * dive::node::kMPerFt},
+                                    {"target_depth_m", target_m}}.dump()
+                  << '\n';
+      } else {
+        std::printf("settled at %.2f m after %.1f s (max bow %.3f deg, stern %.3f deg, pitch %.4f deg)\n",
+                    m.final_depth_ft * dive::node::kMPerFt, m.settling_time_s, m.max_bow_deg, m.max_stern_deg,
+                    m.max_pitch_deg);
+      }
+      return kOk;
+    }
+    if (!json && Clock::now() - last_print > std::chrono::seconds(1)) {
+      last_print = Clock::now();
+      const auto m = metrics.finish(t, 0.0);
+      std::printf("t %7.1f s  depth %8.3f m  error %+8.3f m  inside band for %5.1f / %.0f s\n", t,
+                  m.final_depth_ft * dive::node::kMPerFt, (m.final_depth_ft - target_ft) * dive::node::kMPerFt,
+                  t - last_outside, cfg.cli.settle_hold_s);
+      std::fflush(stdout);
+    }
+  }
+  std::cerr << "divectl: not settled within " << timeout_s << " s\n";
+  return kTimedOut;
+}
+
+int watch_command(const dive::node::CommonOptions& o, bool once, bool json, double rate_hz) {
+  Session s(o);
+  dds::WaitSet ws(s.participant);
+  dds::ReadCondition ready(s.state_reader);
+  ws.attach(ready);
+  dds::ShutdownSignal shutdown(ws);
+  const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / rate_hz));
+  auto next = Clock::now();
+  if (!json) std::printf("%10s %10s %10s %10s %10s %10s\n", "sim_s", "depth_m", "pitch_deg", "rate_mps", "bow_deg", "stern_deg");
+  while (!shutdown.requested()) {
+    ws.wait(std::chrono::milliseconds(500));
+    auto latest = s.state_reader.take_latest();
+    if (!latest || Clock::now() < next) continue;
+    next = Clock::now() + period;
+    const auto& st = *latest;
+    if (json) std::cout << state_json(st).dump() << std::endl;
+    else
+      std::printf("%10.2f %10.3f %10.4f %10.4f %10.3f %10.3f\n", st.sim_time_s, st.depth_m, st.pitch_rad * kDegPerRad,
+                  st.depth_rate_mps, st.bow_applied_rad * kDegPerRad, st.stern_applied_rad * kDegPerRad);
+    std::fflush(stdout);
+    if (once) return kOk;
+  }
+  return kOk;
+}
+
+int status_command(const dive::node::CommonOptions& o, bool json) {
+  Session s(o);
+  auto status_topic = dds::make_topic<dive_AutopilotStatus>(s.participant, s.qos);
+  dds::Reader<dive_AutopilotStatus> status_reader(s.participant, status_topic,
+                                                 dds::profile_for<dive_AutopilotStatus>(s.qos));
+  const auto wait = std::chrono::seconds(2);
+  s.state_reader.wait_for_data(wait);
+  status_reader.wait_for_data(wait);
+  const auto state = s.state_reader.take_latest();
+  const auto ap = status_reader.take_latest();
+  const auto now = dds::wall_clock_ns();
+  nlohmann::json j{{"plant", state ? nlohmann::json{{"age_s", (now - state->stamp_ns) * 1e-9}, {"state", state_json(*state)}}
+                                   : nlohmann::json(nullptr)}};
+  if (ap) {
+    j["autopilot"] = {{"age_s", (now - ap->stamp_ns) * 1e-9}, {"healthy", ap->healthy},
+                      {"reference_depth_m", ap->reference_depth_m}, {"tracking_error_m", ap->tracking_error_m},
+                      {"prediction_error_norm", ap->prediction_error_norm},
+                      {"omega_hat", {ap->omega_hat[0], ap->omega_hat[1]}}, {"mu_hat", {ap->mu_hat[0], ap->mu_hat[1]}},
+                      {"sigma_hat", {ap->sigma_hat[0], ap->sigma_hat[1]}}, {"at_projection_bound", ap->at_projection_bound},
+                      {"bow_saturated", ap->bow_saturated}, {"stern_saturated", ap->stern_saturated},
+                      {"references_rejected", ap->reference_rejected_count},
+                      {"last_reject_reason", dds::get_string(ap->last_reject_reason)}};
+  } else {
+    j["autopilot"] = nullptr;
+  }
+  if (json) std::cout << j.dump() << '\n';
+  else std::cout << j.dump(2) << '\n';
+  return ap ? kOk : kNoAutopilot;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"divectl: command depth and watch the dive-plane autopilot"};
+  app.require_subcommand(1);
+  dive::node::CommonOptions common;
+  dive::node::add_common_options(app, common);
+  common.log_level = "warn";
+
+  double depth = 0.0, timeout_s = 300.0, rate_hz = 2.0;
+  std::string unit = "m";
+  bool wait = false, json = false, once = false;
+  auto* d = app.add_subcommand("depth", "Publish a depth reference (optionally wait until settled)");
+  d->add_option("value", depth, "Target depth")->required()->check(CLI::Range(0.0, 1e4));
+  d->add_option("--unit", unit, "m or ft")->check(CLI::IsMember({"m", "ft"}))->capture_default_str();
+  d->add_flag("--wait", wait, "Wait until the depth settles (2 % band)");
+  d->add_option("--timeout-s", timeout_s, "Give up after this many wall seconds")->check(CLI::PositiveNumber);
+  d->add_flag("--json", json, "Machine-readable output");
+  auto* w = app.add_subcommand("watch", "Print the vehicle state");
+  w->add_flag("--once", once, "Print one sample and exit");
+  w->add_flag("--json", json, "JSON lines");
+  w->add_option("--rate-hz", rate_hz, "Print rate")->check(CLI::Range(0.01, 100.0));
+  auto* st = app.add_subcommand("status", "Show the plant and autopilot status");
+  st->add_flag("--json", json, "One JSON object");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? kOk : kUsage;
+  }
+  dive::node::apply_logging(common);
+  try {
+    if (*d) return depth_command(common, depth, unit, wait, timeout_s, json);
+    if (*w) return watch_command(common, once, json, rate_hz);
+    return status_command(common, json);
+  } catch (const std::exception& e) {
+    std::cerr << "divectl: " << e.what() << '\n';
+    return kUsage;
+  }
+}
