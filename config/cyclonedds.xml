@@ -37,9 +37,9 @@
       <Peers>
         <Peer address="localhost" />
       </Peers>
-      <!-- How long a silent remote participant (a crashed or killed service) is kept; the default
-           is 10 s. Writers with automatic liveliness stay "alive" that long after a crash, which
-           is why the command writers use manual_by_topic liveliness (config/qos.yaml). -->
+      <!-- How long a silent remote participant (a crashed or killed service) and its readers and
+           writers are kept before they are dropped; the default is 10 s. Writer liveliness has its
+           own, shorter leases (config/qos.yaml), so this only speeds up cleanup and rediscovery. -->
       <LeaseDuration>2 s</LeaseDuration>
     </Discovery>
     <Tracing>

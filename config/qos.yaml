@@ -55,11 +55,13 @@ profiles:
     depth: 4
     durability: volatile       # a stale command must never reach a restarted plant
     deadline_s: 0.25
-    # manual_by_topic rather than automatic: with automatic liveliness Cyclone's own threads keep
-    # a writer alive as long as its process (and, remotely, its participant lease, 10 s by
-    # default) is, so a hung control loop would still look alive. With manual_by_topic the writer
-    # is alive only while the loop writes (each write asserts liveliness), so a stalled loop loses
-    # liveliness and ownership after lease_s, independently of the deadline.
+    # manual_by_topic rather than automatic: an automatic writer is kept alive by Cyclone's own
+    # threads, so a control loop that hangs in a live process never loses liveliness, and (see
+    # above) no deadline fires while the backup writes either: the plant would follow a frozen
+    # command forever. With manual_by_topic each write asserts liveliness, so the writer is alive
+    # only while the loop runs. Measured across two processes on this config: after the last
+    # write of a hung loop, or a SIGKILL, the backup owned the plant 0.50-0.54 s later; with
+    # automatic liveliness a SIGKILL failed over as fast, a hung loop never.
     liveliness: manual_by_topic
     lease_s: 0.5
     ownership: exclusive

@@ -8,10 +8,10 @@ namespace dive::dds {
 
 namespace {
 dds_entity_t create_participant(dds_domainid_t domain_id) {
-  const std::string call =
-      domain_id == DDS_DOMAIN_DEFAULT ? std::string("dds_create_participant(default domain)")
-                                      : "dds_create_participant(domain " + std::to_string(domain_id) + ")";
-  return check(dds_create_participant(domain_id, nullptr, nullptr), call);
+  const dds_entity_t rc = dds_create_participant(domain_id, nullptr, nullptr);
+  const std::string domain =
+      domain_id == DDS_DOMAIN_DEFAULT ? std::string("default domain") : "domain " + std::to_string(domain_id);
+  return check(rc, "dds_create_participant", domain);
 }
 }  // namespace
 

@@ -12,7 +12,7 @@ dds_entity_t create_reader(const Participant& participant, dds_entity_t topic, c
                            const QosProfile& profile) {
   const QosPtr qos = make_qos(profile);
   return check(dds_create_reader(participant.handle(), topic, qos.get(), nullptr),
-               "dds_create_reader(" + name + ")");
+               "dds_create_reader", name);
 }
 
 InstanceState to_instance_state(dds_instance_state_t s) {
@@ -54,7 +54,7 @@ std::size_t ReaderBase::fetch(bool take, void** samples, std::vector<SampleInfo>
   const auto maxs = static_cast<std::uint32_t>(max);
   const dds_return_t n = take ? dds_take(handle(), samples, raw.data(), max, maxs)
                               : dds_read(handle(), samples, raw.data(), max, maxs);
-  check(n, (take ? "dds_take(" : "dds_read(") + topic_name_ + ")");
+  check(n, take ? "dds_take" : "dds_read", topic_name_);
   infos.clear();
   infos.reserve(static_cast<std::size_t>(n));
   for (dds_return_t i = 0; i < n; ++i) {
@@ -108,7 +108,7 @@ bool ReaderBase::wait_for_data(Duration timeout) const {
                     "dds_create_waitset");
   w.condition = check(dds_create_readcondition(handle(), DDS_NOT_READ_SAMPLE_STATE | DDS_ANY_VIEW_STATE |
                                                              DDS_ANY_INSTANCE_STATE),
-                      "dds_create_readcondition(" + topic_name_ + ")");
+                      "dds_create_readcondition", topic_name_);
   check(dds_waitset_attach(w.waitset, w.condition, 0), "dds_waitset_attach");
   return check(dds_waitset_wait(w.waitset, nullptr, 0, to_dds_duration(timeout)), "dds_waitset_wait") > 0;
 }

@@ -37,7 +37,7 @@ class Topic : public Entity {
                              const QosProfile& profile, const dds_topic_descriptor_t& descriptor) {
     const QosPtr qos = make_qos(profile);
     return check(dds_create_topic(participant.handle(), &descriptor, name.c_str(), qos.get(), nullptr),
-                 "dds_create_topic(" + name + ")");
+                 "dds_create_topic", name);
   }
 
   std::string name_;

@@ -21,7 +21,7 @@ bool GuardCondition::triggered() const {
 
 ReadCondition::ReadCondition(const ReaderBase& reader, std::uint32_t mask)
     : Entity(check(dds_create_readcondition(reader.handle(), mask),
-                   "dds_create_readcondition(" + reader.topic_name() + ")")) {}
+                   "dds_create_readcondition", reader.topic_name())) {}
 
 bool WaitResult::contains(const Entity& e) const noexcept {
   return std::find(triggered.begin(), triggered.end(), e.handle()) != triggered.end();

@@ -11,7 +11,7 @@ dds_entity_t create_writer(const Participant& participant, dds_entity_t topic, c
                            const QosProfile& profile) {
   const QosPtr qos = make_qos(profile);
   return check(dds_create_writer(participant.handle(), topic, qos.get(), nullptr),
-               "dds_create_writer(" + name + ")");
+               "dds_create_writer", name);
 }
 }  // namespace
 
@@ -20,19 +20,19 @@ WriterBase::WriterBase(const Participant& participant, dds_entity_t topic, std::
     : Entity(create_writer(participant, topic, topic_name, profile)), topic_name_(std::move(topic_name)) {}
 
 void WriterBase::write_raw(const void* sample) const {
-  check(dds_write(handle(), sample), "dds_write(" + topic_name_ + ")");
+  check(dds_write(handle(), sample), "dds_write", topic_name_);
 }
 
 void WriterBase::write_dispose_raw(const void* sample) const {
-  check(dds_writedispose(handle(), sample), "dds_writedispose(" + topic_name_ + ")");
+  check(dds_writedispose(handle(), sample), "dds_writedispose", topic_name_);
 }
 
 void WriterBase::dispose_raw(const void* sample) const {
-  check(dds_dispose(handle(), sample), "dds_dispose(" + topic_name_ + ")");
+  check(dds_dispose(handle(), sample), "dds_dispose", topic_name_);
 }
 
 void WriterBase::unregister_raw(const void* sample) const {
-  check(dds_unregister_instance(handle(), sample), "dds_unregister_instance(" + topic_name_ + ")");
+  check(dds_unregister_instance(handle(), sample), "dds_unregister_instance", topic_name_);
 }
 
 Matched WriterBase::publication_matched() const {
@@ -61,7 +61,7 @@ IncompatibleQos WriterBase::offered_incompatible_qos() const {
 }
 
 void WriterBase::assert_liveliness() const {
-  check(dds_assert_liveliness(handle()), "dds_assert_liveliness(" + topic_name_ + ")");
+  check(dds_assert_liveliness(handle()), "dds_assert_liveliness", topic_name_);
 }
 
 bool WriterBase::wait_for_readers(std::size_t count, Duration timeout) const {
@@ -74,7 +74,7 @@ bool WriterBase::wait_for_acks(Duration timeout) const {
   if (rc == DDS_RETCODE_TIMEOUT) {
     return false;
   }
-  check(rc, "dds_wait_for_acks(" + topic_name_ + ")");
+  check(rc, "dds_wait_for_acks", topic_name_);
   return true;
 }
 
