@@ -105,3 +105,18 @@ TEST(PaperTable2, SaturatedManoeuvresSettleAtThePapersTime) {
     EXPECT_NEAR(m.settling_time_s, *row.settling_time_s, 0.01 * *row.settling_time_s) << row.label;
   }
 }
+
+// Control-rate sweep (issue 3): the services sample the state at 1/rate and sub-step the law at 1 ms.
+// Table 3 holds from 1 ms up to 50 ms samples; 50 Hz (20 ms) is the default in config/services.yaml.
+TEST(ControlRate, Table3HoldsUpTo50msSamplesWith1msSubsteps) {
+  const auto rows = rows_where([](const PaperRow& r) { return r.table == "3" && r.depth_ft == 10.0; });
+  ASSERT_EQ(rows.size(), 1u);
+  for (double sample_s : {0.001, 0.01, 0.02, 0.05}) {
+    SimConfig cfg = config_for_row(SimConfig{}, rows[0], kOptions);
+    cfg.scenario.sample_time_s = sample_s;
+    cfg.autopilot.max_substep_s = 0.001;
+    const ManoeuvreMetrics m = run_scenario(cfg).metrics;
+    SCOPED_TRACE(sample_s);
+    expect_matches_paper(rows[0], m);
+  }
+}
