@@ -5,6 +5,8 @@ add_library(dive_core
   control/lyapunov.cpp
   control/command_generator.cpp
   control/l1_autopilot.cpp
+  control/backup_controller.cpp
+  supervision/supervisor.cpp
   sim/closed_loop.cpp
   sim/metrics.cpp
   sim/reproduction.cpp
@@ -15,6 +17,7 @@ target_link_libraries(dive_core PUBLIC Eigen3::Eigen)
 add_library(dive_config
   config/param_reader.cpp
   config/config_loader.cpp
+  config/watchdog_config.cpp
 )
 target_include_directories(dive_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dive_config PUBLIC dive_core yaml-cpp)

@@ -94,7 +94,7 @@ profiles:
     durability: volatile
     deadline_s: 0.25           # only the autopilot writes it: a miss means the autopilot stalled
     liveliness: automatic
-    lease_s: 0
+    lease_s: 0.5    # the watchdog reads the autopilot's liveliness here (only it writes this topic)
     ownership: shared
 
   supervisor_event:            # watchdog -> everyone (mode changes with reason codes)

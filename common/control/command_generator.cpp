@@ -36,6 +36,6 @@ double CommandGenerator::step(double target, double dt_s) {
   return state_(0);
 }
 
-void CommandGenerator::reset(double depth) { state_ = Eigen::Vector4d(depth, 0, 0, 0); }
+void CommandGenerator::reset(double depth, double rate) { state_ = Eigen::Vector4d(depth, rate, 0, 0); }
 
 }  // namespace dive::control

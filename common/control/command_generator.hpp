@@ -19,7 +19,8 @@ class CommandGenerator {
   double step(double target, double dt_s);
   [[nodiscard]] double reference() const { return state_(0); }
   [[nodiscard]] double reference_rate() const { return state_(1); }
-  void reset(double depth);  // at rest at `depth` (bumpless start from the current depth)
+  // Restarts at `depth` moving at `rate` (bumpless start from the vehicle's current motion).
+  void reset(double depth, double rate = 0.0);
 
  private:
   Eigen::Matrix4d a_;  // companion form of the 4th-order filter, state (hr, hr', hr'', hr''')

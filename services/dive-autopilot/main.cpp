@@ -47,6 +47,8 @@ int main(int argc, char** argv) {
     auto command_topic = dds::make_topic<dive_HydroplaneCommand>(participant, qos);
     auto reference_topic = dds::make_topic<dive_DepthReference>(participant, qos);
     auto status_topic = dds::make_topic<dive_AutopilotStatus>(participant, qos);
+    auto mode_topic = dds::make_topic<dive_SupervisorEvent>(participant, qos);
+    dds::Reader<dive_SupervisorEvent> mode_reader(participant, mode_topic, dds::profile_for<dive_SupervisorEvent>(qos));
     dds::Reader<dive_VehicleState> state_reader(participant, state_topic, dds::profile_for<dive_VehicleState>(qos));
     dds::Reader<dive_DepthReference> reference_reader(participant, reference_topic,
                                                      dds::profile_for<dive_DepthReference>(qos));
@@ -64,6 +66,9 @@ int main(int argc, char** argv) {
                  sim_cfg.autopilot.max_substep_s);
 
     std::optional<double> target_ft;  // none until the first state: then hold the current depth
+    // While the watchdog's backup drives (mode != NOMINAL) the law tracks the applied planes and the
+    // generator the vehicle's depth, so that handing the planes back is bumpless.
+    bool in_control = true;
     std::optional<double> last_sim_time;
     std::uint32_t rejected = 0;
     std::string last_reject;
@@ -89,6 +94,13 @@ int main(int argc, char** argv) {
         target_ft = r.target_depth_m * dive::node::kFtPerM;
         spdlog::info("reference request {}: target {:.2f} m ({:.2f} ft)", r.request_id, r.target_depth_m, *target_ft);
       }
+      for (const auto& e : mode_reader.take()) {
+        if (dds::get_string(e.vehicle_id) != common.vehicle_id) continue;
+        const bool nominal = e.mode == dive_MODE_NOMINAL;
+        if (nominal != in_control) spdlog::info("supervisor mode {}: law {}", static_cast<int>(e.mode),
+                                                nominal ? "drives the planes" : "tracks the backup");
+        in_control = nominal;
+      }
       for (const auto& s : state_reader.take()) {
         if (dds::get_string(s.vehicle_id) != common.vehicle_id) continue;
         if (!dive::node::finite(s)) {
@@ -98,6 +110,7 @@ int main(int argc, char** argv) {
         const auto x = dive::sim::controller_state(dive::node::plant_state_from(s), speed);
         if (!last_sim_time) {  // first sample: initialise predictor and generator at the measured state
           law.reset(x);
+          law.set_command(dive::control::Vector2(s.bow_applied_rad, s.stern_applied_rad) / kRadPerDeg);
           generator.reset(x(0));
           if (!target_ft) target_ft = x(0);
         } else {
@@ -106,6 +119,10 @@ int main(int argc, char** argv) {
             // Republished or out-of-order state (lockstep resend): answer it with the held command.
             if (dt != 0.0) spdlog::debug("state step {}: dt {} s outside policy, held command", s.step, dt);
           } else {
+            if (!in_control) {
+              law.set_command(dive::control::Vector2(s.bow_applied_rad, s.stern_applied_rad) / kRadPerDeg);
+              generator.reset(x(0), x(2));
+            }
             const double hr = generator.reference();
             law.update(x, dive::control::Vector2(hr, 0.0), dt);
             generator.step(*target_ft, dt);
@@ -139,6 +156,9 @@ int main(int argc, char** argv) {
         st.reference_rejected_count = rejected;
         dds::set_string_truncated(st.last_reject_reason, last_reject);
         st.healthy = ls.finite;
+        st.bow_command_rad = cmd.bow_rad;
+        st.stern_command_rad = cmd.stern_rad;
+        st.in_control = in_control;
         status_writer.write(st);
       }
     }

@@ -40,6 +40,11 @@ struct Session {
         state_reader(participant, state_topic, dds::profile_for<dive_VehicleState>(qos)) {}
 };
 
+constexpr const char* kModes[] = {"NOMINAL", "BACKUP", "SAFE"};
+constexpr const char* kReasons[] = {"NONE", "STATE_DEADLINE", "COMMAND_DEADLINE", "LIVELINESS_LOST",
+                                    "SATURATION", "TRACKING_ERROR", "PREDICTION_ERROR", "ESTIMATE_PINNED",
+                                    "NON_FINITE", "OPERATING_LIMIT", "OPERATOR_RESUME", "RECOVERED"};
+
 nlohmann::json state_json(const dive_VehicleState& s) {
   return {{"vehicle_id", dds::get_string(s.vehicle_id)}, {"step", s.step}, {"sim_time_s", s.sim_time_s},
           {"depth_m", s.depth_m}, {"pitch_deg", s.pitch_rad * kDegPerRad}, {"heave_velocity_mps", s.heave_velocity_mps},
@@ -134,23 +139,40 @@ int depth_command(const dive::node::CommonOptions& o, double value, const std::s
 
 int watch_command(const dive::node::CommonOptions& o, bool once, bool json, double rate_hz) {
   Session s(o);
+  auto event_topic = dds::make_topic<dive_SupervisorEvent>(s.participant, s.qos);
+  dds::Reader<dive_SupervisorEvent> event_reader(s.participant, event_topic, dds::profile_for<dive_SupervisorEvent>(s.qos));
   dds::WaitSet ws(s.participant);
-  dds::ReadCondition ready(s.state_reader);
+  dds::ReadCondition ready(s.state_reader), event_ready(event_reader);
   ws.attach(ready);
+  ws.attach(event_ready);
   dds::ShutdownSignal shutdown(ws);
   const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / rate_hz));
   auto next = Clock::now();
-  if (!json) std::printf("%10s %10s %10s %10s %10s %10s\n", "sim_s", "depth_m", "pitch_deg", "rate_mps", "bow_deg", "stern_deg");
+  std::string mode = "-";
+  if (!json)
+    std::printf("%10s %10s %10s %10s %10s %10s %8s\n", "sim_s", "depth_m", "pitch_deg", "rate_mps", "bow_deg",
+                "stern_deg", "mode");
   while (!shutdown.requested()) {
     ws.wait(std::chrono::milliseconds(500));
+    for (const auto& e : event_reader.take()) {
+      if (dds::get_string(e.vehicle_id) != o.vehicle_id) continue;
+      mode = kModes[e.mode];
+      if (!json) std::printf("-- watchdog: %s (%s) %s\n", mode.c_str(), kReasons[e.reason], dds::get_string(e.detail).c_str());
+    }
     auto latest = s.state_reader.take_latest();
     if (!latest || Clock::now() < next) continue;
     next = Clock::now() + period;
     const auto& st = *latest;
-    if (json) std::cout << state_json(st).dump() << std::endl;
-    else
-      std::printf("%10.2f %10.3f %10.4f %10.4f %10.3f %10.3f\n", st.sim_time_s, st.depth_m, st.pitch_rad * kDegPerRad,
-                  st.depth_rate_mps, st.bow_applied_rad * kDegPerRad, st.stern_applied_rad * kDegPerRad);
+    if (json) {
+      auto j = state_json(st);
+      j["mode"] = mode;
+      j["stamp_ns"] = st.stamp_ns;
+      std::cout << j.dump() << std::endl;
+    } else {
+      std::printf("%10.2f %10.3f %10.4f %10.4f %10.3f %10.3f %8s\n", st.sim_time_s, st.depth_m,
+                  st.pitch_rad * kDegPerRad, st.depth_rate_mps, st.bow_applied_rad * kDegPerRad,
+                  st.stern_applied_rad * kDegPerRad, mode.c_str());
+    }
     std::fflush(stdout);
     if (once) return kOk;
   }
@@ -162,6 +184,8 @@ int status_command(const dive::node::CommonOptions& o, bool json) {
   auto status_topic = dds::make_topic<dive_AutopilotStatus>(s.participant, s.qos);
   dds::Reader<dive_AutopilotStatus> status_reader(s.participant, status_topic,
                                                  dds::profile_for<dive_AutopilotStatus>(s.qos));
+  auto event_topic = dds::make_topic<dive_SupervisorEvent>(s.participant, s.qos);
+  dds::Reader<dive_SupervisorEvent> event_reader(s.participant, event_topic, dds::profile_for<dive_SupervisorEvent>(s.qos));
   const auto wait = std::chrono::seconds(2);
   s.state_reader.wait_for_data(wait);
   status_reader.wait_for_data(wait);
@@ -182,11 +206,37 @@ int status_command(const dive::node::CommonOptions& o, bool json) {
   } else {
     j["autopilot"] = nullptr;
   }
+  event_reader.wait_for_data(std::chrono::milliseconds(500));  // transient-local: the last mode, if any
+  const auto ev = event_reader.take_latest();
+  j["watchdog"] = ev ? nlohmann::json{{"mode", kModes[ev->mode]}, {"reason", kReasons[ev->reason]},
+                                      {"since_s_ago", (now - ev->since_ns) * 1e-9}, {"since_ns", ev->since_ns},
+                                      {"detail", dds::get_string(ev->detail)}}
+                     : nlohmann::json(nullptr);
   if (json) std::cout << j.dump() << '\n';
   else std::cout << j.dump(2) << '\n';
   return ap ? kOk : kNoAutopilot;
 }
 }  // namespace
+
+int resume_command(const dive::node::CommonOptions& o) {
+  Session s(o);
+  auto topic = dds::make_topic<dive_OperatorRequest>(s.participant, s.qos);
+  dds::Writer<dive_OperatorRequest> writer(s.participant, topic, dds::profile_for<dive_OperatorRequest>(s.qos));
+  if (!writer.wait_for_readers(1, std::chrono::seconds(5))) {
+    std::cerr << "divectl: no watchdog discovered on domain " << o.domain << '\n';
+    return kNoAutopilot;
+  }
+  dive_OperatorRequest r{};
+  dds::set_string(r.vehicle_id, o.vehicle_id);
+  r.kind = dive_OPERATOR_RESUME;
+  r.stamp_ns = dds::wall_clock_ns();
+  r.request_id = static_cast<std::uint64_t>(r.stamp_ns);
+  r.seq = 1;
+  writer.write(r);
+  writer.wait_for_acks(std::chrono::seconds(5));
+  std::cout << "resume requested\n";
+  return kOk;
+}
 
 int main(int argc, char** argv) {
   CLI::App app{"divectl: command depth and watch the dive-plane autopilot"};
@@ -210,6 +260,7 @@ int main(int argc, char** argv) {
   w->add_option("--rate-hz", rate_hz, "Print rate")->check(CLI::Range(0.01, 100.0));
   auto* st = app.add_subcommand("status", "Show the plant and autopilot status");
   st->add_flag("--json", json, "One JSON object");
+  auto* rs = app.add_subcommand("resume", "Operator acknowledgement: let the watchdog leave BACKUP/SAFE");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -220,6 +271,7 @@ int main(int argc, char** argv) {
   try {
     if (*d) return depth_command(common, depth, unit, wait, timeout_s, json);
     if (*w) return watch_command(common, once, json, rate_hz);
+    if (*rs) return resume_command(common);
     return status_command(common, json);
   } catch (const std::exception& e) {
     std::cerr << "divectl: " << e.what() << '\n';

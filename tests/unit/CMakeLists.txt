@@ -6,6 +6,8 @@ add_executable(core_unit_test
   plant_test.cpp
   disturbance_test.cpp
   l1_autopilot_test.cpp
+  supervisor_test.cpp
+  backup_controller_test.cpp
 )
 target_link_libraries(core_unit_test PRIVATE dive_core GTest::gtest_main)
 gtest_discover_tests(core_unit_test)

@@ -1,0 +1,41 @@
+#pragma once
+// Fixed-gain backup: a discrete LQR designed at start-up from the nominal linear model (about rest),
+// tracking a slower depth reference. Deliberately simple and non-adaptive, so it keeps working when
+// the L1 law is dead or diverging. Pure: state and dt in, planes out.
+#include <Eigen/Dense>
+#include <string>
+
+#include "control/command_generator.hpp"
+#include "model/dive_plane_model.hpp"
+
+namespace dive::control {
+
+struct BackupParams {
+  // Bryson's rule: the largest acceptable excursion of each state and plane sets its weight.
+  double max_heave_ftps = 0.5, max_pitch_rad = 0.05, max_pitch_rate_radps = 0.01, max_depth_error_ft = 2.0;
+  double max_plane_rad = 0.5;
+  double design_dt_s = 0.02;       // control period the gain is designed for
+  CommandGeneratorParams reference{0.05, 1.0, 0.05, 1.0};  // slower than the L1 reference
+  double plane_limit_rad = 0.5236;
+
+  [[nodiscard]] std::string validate() const;
+};
+
+class BackupController {
+ public:
+  BackupController(const BackupParams& p, const model::DivePlaneModel& nominal);
+
+  // Restarts the reference at the vehicle's depth and depth rate (bumpless take-over).
+  void track_from(const model::PlantState& s, double depth_rate_ftps);
+  // Advances the reference toward target_ft and returns the saturated planes (rad).
+  model::PlaneAngles update(const model::PlantState& s, double target_ft, double dt_s);
+  [[nodiscard]] double reference_ft() const { return reference_.reference(); }
+  [[nodiscard]] const Eigen::Matrix<double, 2, 4>& gain() const { return k_; }
+
+ private:
+  BackupParams p_;
+  Eigen::Matrix<double, 2, 4> k_;  // u = -K (w, theta, Q, h - h_ref)
+  CommandGenerator reference_;
+};
+
+}  // namespace dive::control

@@ -1,0 +1,173 @@
+#include "supervision/supervisor.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace dive::supervision {
+
+const char* to_string(Mode m) {
+  switch (m) {
+    case Mode::Nominal: return "NOMINAL";
+    case Mode::Backup: return "BACKUP";
+    case Mode::Safe: return "SAFE";
+  }
+  return "?";
+}
+
+const char* to_string(Reason r) {
+  static constexpr std::array<const char*, 12> names{
+      "NONE",       "STATE_DEADLINE", "COMMAND_DEADLINE", "LIVELINESS_LOST", "SATURATION",      "TRACKING_ERROR",
+      "PREDICTION_ERROR", "ESTIMATE_PINNED", "NON_FINITE", "OPERATING_LIMIT", "OPERATOR_RESUME", "RECOVERED"};
+  return names[static_cast<std::size_t>(r)];
+}
+
+std::string SupervisorParams::validate() const {
+  std::ostringstream err;
+  auto positive = [&](double v, const char* name) {
+    if (err.tellp() == 0 && !(std::isfinite(v) && v > 0.0)) err << name << " must be > 0";
+  };
+  positive(status_deadline_s, "status_deadline_s");
+  positive(state_timeout_s, "state_timeout_s");
+  positive(tracking_envelope_m, "tracking_envelope_m");
+  positive(prediction_error_bound, "prediction_error_bound");
+  positive(max_pitch_rad, "max_pitch_rad");
+  positive(max_depth_rate_mps, "max_depth_rate_mps");
+  positive(bumpless_max_step_rad, "bumpless_max_step_rad");
+  if (err.tellp() == 0 && !(tracking_clear_m < tracking_envelope_m)) err << "tracking_clear_m must be below tracking_envelope_m";
+  if (err.tellp() == 0 && !(prediction_error_clear < prediction_error_bound))
+    err << "prediction_error_clear must be below prediction_error_bound";
+  if (err.tellp() == 0 && !(min_depth_m < max_depth_m)) err << "min_depth_m must be below max_depth_m";
+  if (err.tellp() == 0 && max_auto_recoveries < 0) err << "max_auto_recoveries must be >= 0";
+  return err.str();
+}
+
+Supervisor::Supervisor(const SupervisorParams& p)
+    : p_(p),
+      status_timeout_(0.0, p.clear_hold_s),
+      liveliness_(0.0, p.clear_hold_s),
+      non_finite_(0.0, p.clear_hold_s),
+      saturation_(p.saturation_hold_s, p.clear_hold_s),
+      pinned_(p.pinned_hold_s, p.clear_hold_s),
+      limits_(p.limit_hold_s, p.clear_hold_s),
+      state_timeout_(0.0, p.clear_hold_s),
+      tracking_(p.tracking_envelope_m, p.tracking_clear_m, p.tracking_hold_s, p.clear_hold_s),
+      prediction_(p.prediction_error_bound, p.prediction_error_clear, p.prediction_error_hold_s, p.clear_hold_s) {}
+
+Reason Supervisor::autopilot_fault(double now_s, const SupervisorInputs& in, std::string& detail) {
+  char buf[128];
+  // Every detector is updated every cycle (their hold timers must run) before the first is chosen.
+  const bool stale = status_timeout_.update(now_s, in.status_age_s > p_.status_deadline_s);
+  const bool dead = liveliness_.update(now_s, !in.autopilot_alive);
+  const bool nan = non_finite_.update(now_s, !in.autopilot_finite);
+  const bool saturated = saturation_.update(now_s, in.bow_saturated || in.stern_saturated);
+  const bool pinned = pinned_.update(now_s, (in.at_projection_bound & p_.pinned_mask) != 0);
+  const bool tracking = tracking_.update(now_s, in.model_tracking_error_m);
+  const bool prediction = prediction_.update(now_s, in.prediction_error_norm);
+  if (dead) return detail = "autopilot writers not alive", Reason::LivelinessLost;
+  if (stale) {
+    std::snprintf(buf, sizeof buf, "no autopilot status for %.3f s (deadline %.3f s)", in.status_age_s, p_.status_deadline_s);
+    return detail = buf, Reason::CommandDeadline;
+  }
+  if (nan) return detail = "autopilot reports non-finite state", Reason::NonFinite;
+  if (tracking) {
+    std::snprintf(buf, sizeof buf, "depth %.2f m off the reference-model response (envelope %.2f m)",
+                  in.model_tracking_error_m, p_.tracking_envelope_m);
+    return detail = buf, Reason::TrackingError;
+  }
+  if (prediction) {
+    std::snprintf(buf, sizeof buf, "prediction error %.4f above %.4f", in.prediction_error_norm, p_.prediction_error_bound);
+    return detail = buf, Reason::PredictionError;
+  }
+  if (saturated) {
+    std::snprintf(buf, sizeof buf, "plane at its limit for more than %.1f s", p_.saturation_hold_s);
+    return detail = buf, Reason::Saturation;
+  }
+  if (pinned) {
+    std::snprintf(buf, sizeof buf, "estimates at projection bounds (mask 0x%x) for %.1f s", in.at_projection_bound,
+                  p_.pinned_hold_s);
+    return detail = buf, Reason::EstimatePinned;
+  }
+  return Reason::None;
+}
+
+void Supervisor::enter(double now_s, Mode m, Reason r, std::string detail) {
+  decision_.changed = decision_.mode != m || decision_.reason != r;
+  decision_.mode = m;
+  decision_.reason = r;
+  decision_.since_s = now_s;
+  decision_.detail = std::move(detail);
+  healthy_since_s_ = -1.0;
+  limit_in_backup_since_s_ = -1.0;
+}
+
+SupervisorDecision Supervisor::update(double now_s, const SupervisorInputs& in) {
+  decision_.changed = false;
+  resume_pending_ = (resume_pending_ || in.operator_resume) && decision_.mode != Mode::Nominal;
+  std::string detail;
+  const Reason fault = autopilot_fault(now_s, in, detail);
+  const bool state_lost = state_timeout_.update(now_s, in.state_age_s > p_.state_timeout_s) || !in.state_finite;
+  const bool limit = limits_.update(now_s, std::abs(in.pitch_rad) > p_.max_pitch_rad || in.depth_m > p_.max_depth_m ||
+                                               in.depth_m < p_.min_depth_m ||
+                                               std::abs(in.depth_rate_mps) > p_.max_depth_rate_mps);
+  char buf[128];
+  if (state_lost && decision_.mode != Mode::Safe) {
+    std::snprintf(buf, sizeof buf, "no valid vehicle state for %.2f s", in.state_age_s);
+    enter(now_s, Mode::Safe, Reason::StateDeadline, buf);
+    return decision_;
+  }
+  switch (decision_.mode) {
+    case Mode::Nominal:
+      if (fault != Reason::None || limit) {
+        std::erase_if(fault_times_s_, [&](double t) { return now_s - t > p_.recovery_window_s; });
+        fault_times_s_.push_back(now_s);
+      }
+      if (fault != Reason::None) enter(now_s, Mode::Backup, fault, detail);
+      else if (limit) {
+        std::snprintf(buf, sizeof buf, "operating limit: depth %.2f m, pitch %.3f rad, rate %.3f m/s", in.depth_m,
+                      in.pitch_rad, in.depth_rate_mps);
+        enter(now_s, Mode::Backup, Reason::OperatingLimit, buf);
+      }
+      break;
+    case Mode::Backup: {
+      if (limit) {
+        if (limit_in_backup_since_s_ < 0.0) limit_in_backup_since_s_ = now_s;
+        if (now_s - limit_in_backup_since_s_ >= p_.backup_grace_s) {
+          enter(now_s, Mode::Safe, Reason::OperatingLimit, "operating limits still exceeded under the backup controller");
+          break;
+        }
+      } else {
+        limit_in_backup_since_s_ = -1.0;
+      }
+      const bool healthy = fault == Reason::None && !limit;
+      if (!healthy) {
+        healthy_since_s_ = -1.0;
+        break;
+      }
+      if (healthy_since_s_ < 0.0) healthy_since_s_ = now_s;
+      const bool long_enough = now_s - healthy_since_s_ >= p_.recovery_s;
+      const bool bumpless = in.command_gap_rad <= p_.bumpless_max_step_rad;
+      // A controller that keeps failing is not handed the planes again without an operator.
+      const bool latched = static_cast<int>(fault_times_s_.size()) > p_.max_auto_recoveries;
+      const bool acked = !(p_.require_operator_ack || latched) || resume_pending_;
+      if (long_enough && bumpless && acked) {
+        std::snprintf(buf, sizeof buf, "autopilot healthy for %.1f s, plane step %.4f rad", now_s - healthy_since_s_,
+                      in.command_gap_rad);
+        enter(now_s, Mode::Nominal, resume_pending_ ? Reason::OperatorResume : Reason::Recovered, buf);
+        if (resume_pending_) fault_times_s_.clear();
+        resume_pending_ = false;
+      }
+      break;
+    }
+    case Mode::Safe:
+      // Leaving SAFE always takes an operator, and a live vehicle state; the backup drives first.
+      if (resume_pending_ && !state_lost) {
+        enter(now_s, Mode::Backup, Reason::OperatorResume, "operator resume: backup controller drives");
+        resume_pending_ = false;
+      }
+      break;
+  }
+  return decision_;
+}
+
+}  // namespace dive::supervision

@@ -1,0 +1,106 @@
+#pragma once
+// The watchdog's decision logic (PX4 failsafe style): update(now, inputs) -> decision. Pure: time is
+// passed in, DDS statuses arrive as plain values, no I/O. Modes: NOMINAL (L1 drives) -> BACKUP
+// (fixed-gain backup drives) -> SAFE (planes at safe angles). Every detector has hysteresis.
+#include <array>
+#include <string>
+#include <vector>
+
+#include "supervision/detectors.hpp"
+
+namespace dive::supervision {
+
+enum class Mode { Nominal, Backup, Safe };
+
+enum class Reason {
+  None,
+  StateDeadline,
+  CommandDeadline,
+  LivelinessLost,
+  Saturation,
+  TrackingError,
+  PredictionError,
+  EstimatePinned,
+  NonFinite,
+  OperatingLimit,
+  OperatorResume,
+  Recovered
+};
+
+const char* to_string(Mode m);
+const char* to_string(Reason r);
+
+struct SupervisorParams {
+  double status_deadline_s = 0.25;      // no autopilot status for this long: frozen or dead
+  double state_timeout_s = 2.0;         // no vehicle state for this long: SAFE
+  double saturation_hold_s = 10.0;      // a plane at its limit this long
+  double tracking_envelope_m = 1.5;     // |h - h_model| around the reference-model response
+  double tracking_clear_m = 1.0;
+  double tracking_hold_s = 2.0;
+  double prediction_error_bound = 0.08; // |x_hat - x| (controller units)
+  double prediction_error_clear = 0.04;
+  double prediction_error_hold_s = 2.0;
+  unsigned pinned_mask = 60;            // which at_projection_bound bits count (default mu, sigma)
+  double pinned_hold_s = 10.0;
+  double max_pitch_rad = 0.35;          // operating limits
+  double min_depth_m = 0.0, max_depth_m = 300.0;
+  double max_depth_rate_mps = 2.0;
+  double limit_hold_s = 0.5;
+  double backup_grace_s = 30.0;         // in BACKUP with limits still exceeded this long: SAFE
+  double recovery_s = 10.0;             // autopilot healthy this long before NOMINAL again
+  double bumpless_max_step_rad = 0.035; // |u_autopilot - u_backup| allowed at hand-back (2 deg)
+  bool require_operator_ack = false;    // recovery also needs `divectl resume`
+  int max_auto_recoveries = 2;          // more faults than this within the window latch BACKUP until resume
+  double recovery_window_s = 600.0;
+  double clear_hold_s = 1.0;            // every detector must stay clear this long
+
+  [[nodiscard]] std::string validate() const;
+};
+
+struct SupervisorInputs {
+  // Vehicle state.
+  bool state_finite = true;
+  double state_age_s = 0.0;
+  double depth_m = 0.0, pitch_rad = 0.0, depth_rate_mps = 0.0;
+  // Autopilot, from its status topic and DDS statuses.
+  bool autopilot_alive = true;        // liveliness of the autopilot's writers
+  double status_age_s = 0.0;          // since the last autopilot status sample
+  bool autopilot_finite = true;       // status.healthy
+  double prediction_error_norm = 0.0;
+  unsigned at_projection_bound = 0;
+  bool bow_saturated = false, stern_saturated = false;
+  double model_tracking_error_m = 0.0;  // h - h_model (reference-model response)
+  double command_gap_rad = 0.0;         // max |u_autopilot - u_backup| for bumpless hand-back
+  bool operator_resume = false;         // edge: a resume request arrived this cycle
+};
+
+struct SupervisorDecision {
+  Mode mode = Mode::Nominal;
+  Reason reason = Reason::None;
+  bool changed = false;     // a transition happened in this update: publish and log it once
+  double since_s = 0.0;     // when the current mode was entered
+  std::string detail;       // human-readable, e.g. the value that tripped
+};
+
+class Supervisor {
+ public:
+  explicit Supervisor(const SupervisorParams& p);
+  SupervisorDecision update(double now_s, const SupervisorInputs& in);
+  [[nodiscard]] Mode mode() const { return decision_.mode; }
+
+ private:
+  // First active autopilot fault, or Reason::None.
+  Reason autopilot_fault(double now_s, const SupervisorInputs& in, std::string& detail);
+  void enter(double now_s, Mode m, Reason r, std::string detail);
+
+  SupervisorParams p_;
+  HoldDetector status_timeout_, liveliness_, non_finite_, saturation_, pinned_, limits_, state_timeout_;
+  ThresholdDetector tracking_, prediction_;
+  SupervisorDecision decision_;
+  double healthy_since_s_ = -1.0;  // < 0: not healthy
+  double limit_in_backup_since_s_ = -1.0;
+  bool resume_pending_ = false;
+  std::vector<double> fault_times_s_;  // entries into BACKUP from NOMINAL, for the latch
+};
+
+}  // namespace dive::supervision

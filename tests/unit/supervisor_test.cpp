@@ -1,0 +1,236 @@
+// Supervisor with time moved by hand (PX4 failsafe-test style): every detector, every transition,
+// hysteresis and recovery.
+#include <gtest/gtest.h>
+
+#include <functional>
+
+#include "supervision/detectors.hpp"
+#include "supervision/supervisor.hpp"
+
+using namespace dive::supervision;
+
+namespace {
+SupervisorParams params() {
+  SupervisorParams p;
+  p.recovery_s = 10.0;
+  p.clear_hold_s = 1.0;
+  return p;
+}
+
+SupervisorInputs healthy() { return SupervisorInputs{}; }
+
+// Runs the supervisor at 50 Hz from t0 to t1 with the given inputs; returns the last decision.
+SupervisorDecision run(Supervisor& s, double& t, double until, const SupervisorInputs& in) {
+  SupervisorDecision d;
+  for (; t < until; t += 0.02) d = s.update(t, in);
+  return d;
+}
+
+struct FaultCase {
+  const char* name;
+  std::function<void(SupervisorInputs&)> inject;
+  Reason expected;
+  double max_detection_s;  // from injection to BACKUP
+};
+}  // namespace
+
+TEST(HoldDetector, TripsAfterHoldClearsAfterClearHold) {
+  HoldDetector d(1.0, 0.5);
+  EXPECT_FALSE(d.update(0.0, true));
+  EXPECT_FALSE(d.update(0.9, true));
+  EXPECT_TRUE(d.update(1.0, true));
+  EXPECT_TRUE(d.update(1.2, false));  // clear hold not yet elapsed
+  EXPECT_TRUE(d.update(1.6, false));
+  EXPECT_FALSE(d.update(1.7, false));
+  EXPECT_FALSE(d.update(1.8, true));  // the trip hold restarts
+}
+
+TEST(ThresholdDetector, HysteresisInValue) {
+  ThresholdDetector d(1.5, 1.0, 0.0, 0.0);
+  EXPECT_FALSE(d.update(0.0, 1.4));
+  EXPECT_TRUE(d.update(0.1, 1.6));
+  EXPECT_TRUE(d.update(0.2, 1.2));   // between clear and trip: stays tripped
+  EXPECT_FALSE(d.update(0.3, 0.9));
+  EXPECT_FALSE(d.update(0.4, 1.2));  // between clear and trip: stays clear
+  EXPECT_TRUE(d.update(0.5, std::nan("")));  // non-finite counts as over
+}
+
+TEST(Supervisor, StaysNominalWhenEverythingIsHealthy) {
+  Supervisor s(params());
+  double t = 0.0;
+  const auto d = run(s, t, 100.0, healthy());
+  EXPECT_EQ(d.mode, Mode::Nominal);
+  EXPECT_EQ(d.reason, Reason::None);
+}
+
+class SupervisorFault : public testing::TestWithParam<FaultCase> {};
+
+TEST_P(SupervisorFault, GoesToBackupInTimeAndRecovers) {
+  const FaultCase& c = GetParam();
+  Supervisor s(params());
+  double t = 0.0;
+  run(s, t, 5.0, healthy());
+  SupervisorInputs bad = healthy();
+  c.inject(bad);
+  const double injected = t;
+  double detected = -1.0;
+  int transitions = 0;
+  for (; t < injected + c.max_detection_s + 0.05; t += 0.02) {
+    const auto d = s.update(t, bad);
+    transitions += d.changed;
+    if (d.mode == Mode::Backup && detected < 0.0) {
+      detected = t;
+      EXPECT_EQ(d.reason, c.expected) << d.detail;
+      EXPECT_FALSE(d.detail.empty());
+    }
+  }
+  ASSERT_GE(detected, 0.0) << c.name << " not detected within " << c.max_detection_s << " s";
+  EXPECT_LE(detected - injected, c.max_detection_s + 1e-9);
+  EXPECT_EQ(transitions, 1) << "every transition is reported once";
+  // Healthy again: not before recovery_s (+ the detectors' clear hold), then NOMINAL with RECOVERED.
+  const double healed = t;
+  auto d = run(s, t, healed + 10.0, healthy());
+  EXPECT_EQ(d.mode, Mode::Backup);
+  d = run(s, t, healed + 12.5, healthy());
+  EXPECT_EQ(d.mode, Mode::Nominal);
+  EXPECT_EQ(d.reason, Reason::Recovered);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    EveryDetector, SupervisorFault,
+    testing::Values(
+        FaultCase{"status deadline", [](SupervisorInputs& i) { i.status_age_s = 0.3; }, Reason::CommandDeadline, 0.02},
+        FaultCase{"liveliness", [](SupervisorInputs& i) { i.autopilot_alive = false; }, Reason::LivelinessLost, 0.02},
+        FaultCase{"non-finite", [](SupervisorInputs& i) { i.autopilot_finite = false; }, Reason::NonFinite, 0.02},
+        FaultCase{"tracking", [](SupervisorInputs& i) { i.model_tracking_error_m = 2.0; }, Reason::TrackingError, 2.02},
+        FaultCase{"prediction", [](SupervisorInputs& i) { i.prediction_error_norm = 0.1; }, Reason::PredictionError, 2.02},
+        FaultCase{"saturation", [](SupervisorInputs& i) { i.bow_saturated = true; }, Reason::Saturation, 10.02},
+        FaultCase{"pinned", [](SupervisorInputs& i) { i.at_projection_bound = 4; }, Reason::EstimatePinned, 10.02},
+        FaultCase{"pitch limit", [](SupervisorInputs& i) { i.pitch_rad = 0.4; }, Reason::OperatingLimit, 0.52},
+        FaultCase{"depth limit", [](SupervisorInputs& i) { i.depth_m = 301.0; }, Reason::OperatingLimit, 0.52},
+        FaultCase{"rate limit", [](SupervisorInputs& i) { i.depth_rate_mps = -2.5; }, Reason::OperatingLimit, 0.52}),
+    [](const testing::TestParamInfo<FaultCase>& info) {
+      std::string n = info.param.name;
+      for (char& ch : n)
+        if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+      return n;
+    });
+
+TEST(Supervisor, BriefGlitchesBelowHoldTimesDoNotTrip) {
+  Supervisor s(params());
+  double t = 0.0;
+  SupervisorInputs glitch = healthy();
+  glitch.model_tracking_error_m = 2.0;  // 1 s over the envelope, hold is 2 s
+  glitch.bow_saturated = true;          // 1 s saturated, hold is 10 s
+  run(s, t, 1.0, healthy());
+  auto d = run(s, t, 2.0, glitch);
+  EXPECT_EQ(d.mode, Mode::Nominal);
+  d = run(s, t, 30.0, healthy());
+  EXPECT_EQ(d.mode, Mode::Nominal);
+}
+
+TEST(Supervisor, SignalHoveringBetweenClearAndTripDoesNotFlap) {
+  Supervisor s(params());
+  double t = 0.0;
+  SupervisorInputs in = healthy();
+  in.prediction_error_norm = 0.1;
+  run(s, t, 3.0, in);
+  ASSERT_EQ(s.mode(), Mode::Backup);
+  int changes = 0;
+  for (double v : {0.06, 0.079, 0.081, 0.05, 0.07}) {  // all above the 0.04 clear level
+    in.prediction_error_norm = v;
+    for (double until = t + 5.0; t < until; t += 0.02) changes += s.update(t, in).changed;
+  }
+  EXPECT_EQ(changes, 0);
+  EXPECT_EQ(s.mode(), Mode::Backup);
+}
+
+TEST(Supervisor, RecoveryWaitsForABumplessHandBack) {
+  Supervisor s(params());
+  double t = 0.0;
+  SupervisorInputs dead = healthy();
+  dead.autopilot_alive = false;
+  run(s, t, 1.0, dead);
+  SupervisorInputs jumpy = healthy();
+  jumpy.command_gap_rad = 0.1;  // 5.7 deg > 2 deg
+  auto d = run(s, t, 30.0, jumpy);
+  EXPECT_EQ(d.mode, Mode::Backup);
+  d = run(s, t, 30.1, healthy());
+  EXPECT_EQ(d.mode, Mode::Nominal);
+}
+
+TEST(Supervisor, OperatorAckRequiredWhenConfigured) {
+  auto p = params();
+  p.require_operator_ack = true;
+  Supervisor s(p);
+  double t = 0.0;
+  SupervisorInputs dead = healthy();
+  dead.autopilot_alive = false;
+  run(s, t, 1.0, dead);
+  auto d = run(s, t, 60.0, healthy());
+  EXPECT_EQ(d.mode, Mode::Backup);
+  SupervisorInputs resume = healthy();
+  resume.operator_resume = true;
+  d = s.update(t, resume);
+  EXPECT_EQ(d.mode, Mode::Nominal);
+  EXPECT_EQ(d.reason, Reason::OperatorResume);
+}
+
+TEST(Supervisor, RepeatedFaultsLatchBackupUntilResume) {
+  Supervisor s(params());  // max_auto_recoveries = 2
+  double t = 0.0;
+  SupervisorInputs diverging = healthy();
+  diverging.prediction_error_norm = 0.2;
+  for (int k = 0; k < 2; ++k) {
+    run(s, t, t + 3.0, diverging);
+    ASSERT_EQ(s.mode(), Mode::Backup);
+    run(s, t, t + 12.0, healthy());
+    ASSERT_EQ(s.mode(), Mode::Nominal) << "auto recovery " << k;
+  }
+  run(s, t, t + 3.0, diverging);
+  auto d = run(s, t, t + 60.0, healthy());
+  EXPECT_EQ(d.mode, Mode::Backup) << "third fault: latched";
+  SupervisorInputs resume = healthy();
+  resume.operator_resume = true;
+  EXPECT_EQ(s.update(t, resume).mode, Mode::Nominal);
+}
+
+TEST(Supervisor, LostStateGoesSafeAndOnlyAnOperatorLeavesSafe) {
+  Supervisor s(params());
+  double t = 0.0;
+  run(s, t, 1.0, healthy());
+  SupervisorInputs lost = healthy();
+  lost.state_age_s = 2.5;
+  auto d = s.update(t, lost);
+  EXPECT_EQ(d.mode, Mode::Safe);
+  EXPECT_EQ(d.reason, Reason::StateDeadline);
+  d = run(s, t, t + 60.0, healthy());
+  EXPECT_EQ(d.mode, Mode::Safe);
+  SupervisorInputs resume = healthy();
+  resume.operator_resume = true;
+  d = s.update(t, resume);
+  EXPECT_EQ(d.mode, Mode::Backup);
+  d = run(s, t, t + 12.0, healthy());
+  EXPECT_EQ(d.mode, Mode::Nominal);
+}
+
+TEST(Supervisor, LimitsPersistingUnderBackupGoSafe) {
+  auto p = params();
+  p.backup_grace_s = 5.0;
+  Supervisor s(p);
+  double t = 0.0;
+  SupervisorInputs deep = healthy();
+  deep.depth_m = 350.0;
+  auto d = run(s, t, 1.0, deep);
+  EXPECT_EQ(d.mode, Mode::Backup);
+  d = run(s, t, 7.0, deep);
+  EXPECT_EQ(d.mode, Mode::Safe);
+  EXPECT_EQ(d.reason, Reason::OperatingLimit);
+}
+
+TEST(SupervisorParams, ValidateNamesTheProblem) {
+  SupervisorParams p;
+  EXPECT_TRUE(p.validate().empty());
+  p.tracking_clear_m = 2.0;
+  EXPECT_NE(p.validate().find("tracking_clear_m"), std::string::npos);
+}
