@@ -26,6 +26,7 @@ modes:
   recovery_s: 10.0              # autopilot healthy this long before NOMINAL again
   bumpless_max_step_deg: 2.0    # largest plane step allowed at hand-back
   require_operator_ack: false   # true: recovery also needs `divectl resume`
+  start_in_backup: true         # the autopilot must be healthy for recovery_s before it gets the planes
   max_auto_recoveries: 2        # a third fault within the window latches BACKUP until `divectl resume`
   recovery_window_s: 600.0
 backup:                         # discrete LQR from the nominal model, Bryson weights

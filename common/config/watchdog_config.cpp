@@ -44,6 +44,7 @@ WatchdogConfig load_watchdog_config(const std::string& dir) {
   m.number("bumpless_max_step_deg", bumpless_deg, 0.01, 60.0, "deg");
   s.bumpless_max_step_rad = bumpless_deg * kRadPerDeg;
   m.boolean("require_operator_ack", s.require_operator_ack);
+  m.boolean("start_in_backup", s.start_in_backup);
   std::int64_t recoveries = s.max_auto_recoveries;
   m.integer("max_auto_recoveries", recoveries, 0, 1000);
   s.max_auto_recoveries = static_cast<int>(recoveries);

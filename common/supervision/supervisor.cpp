@@ -52,7 +52,12 @@ Supervisor::Supervisor(const SupervisorParams& p)
       limits_(p.limit_hold_s, p.clear_hold_s),
       state_timeout_(0.0, p.clear_hold_s),
       tracking_(p.tracking_envelope_m, p.tracking_clear_m, p.tracking_hold_s, p.clear_hold_s),
-      prediction_(p.prediction_error_bound, p.prediction_error_clear, p.prediction_error_hold_s, p.clear_hold_s) {}
+      prediction_(p.prediction_error_bound, p.prediction_error_clear, p.prediction_error_hold_s, p.clear_hold_s) {
+  if (p.start_in_backup) {
+    decision_.mode = Mode::Backup;
+    decision_.detail = "starting: waiting for a healthy autopilot";
+  }
+}
 
 Reason Supervisor::autopilot_fault(double now_s, const SupervisorInputs& in, std::string& detail) {
   char buf[128];

@@ -53,6 +53,7 @@ struct SupervisorParams {
   int max_auto_recoveries = 2;          // more faults than this within the window latch BACKUP until resume
   double recovery_window_s = 600.0;
   double clear_hold_s = 1.0;            // every detector must stay clear this long
+  bool start_in_backup = true;          // the autopilot has to prove itself healthy for recovery_s first
 
   [[nodiscard]] std::string validate() const;
 };
@@ -87,6 +88,7 @@ class Supervisor {
   explicit Supervisor(const SupervisorParams& p);
   SupervisorDecision update(double now_s, const SupervisorInputs& in);
   [[nodiscard]] Mode mode() const { return decision_.mode; }
+  [[nodiscard]] const SupervisorDecision& decision() const { return decision_; }
 
  private:
   // First active autopilot fault, or Reason::None.

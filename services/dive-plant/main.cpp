@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
   dive::node::CommonOptions common;
   dive::node::add_common_options(app, common);
   std::string mode;
-  std::optional<double> rate_hz, multiplier, disturbance;
+  std::optional<double> rate_hz, multiplier, disturbance, initial_depth_m;
   std::optional<std::uint64_t> seed, max_steps;
   app.add_option("--mode", mode, "realtime | lockstep (default from services.yaml)")
       ->check(CLI::IsMember({"realtime", "lockstep"}));
@@ -52,6 +52,7 @@ int main(int argc, char** argv) {
   app.add_option("--time-multiplier", multiplier, "Realtime: simulated s per wall s")->check(CLI::Range(0.01, 1000.0));
   app.add_option("--disturbance", disturbance, "Disturbance scale (Table 5: 1, 5, 10)")->check(CLI::Range(0.0, 1000.0));
   app.add_option("--seed", seed, "Disturbance seed");
+  app.add_option("--initial-depth-m", initial_depth_m, "Depth at start")->check(CLI::Range(0.0, 1000.0));
   app.add_option("--max-steps", max_steps, "Stop after this many steps (0 = run until signalled)");
   CLI11_PARSE(app, argc, argv);
   dive::node::apply_logging(common);
@@ -64,6 +65,7 @@ int main(int argc, char** argv) {
     if (multiplier) svc.time_multiplier = *multiplier;
     if (disturbance) sim_cfg.disturbance.scale = *disturbance;
     if (seed) sim_cfg.disturbance.seed = *seed;
+    if (initial_depth_m) svc.initial_depth_m = *initial_depth_m;
     const bool lockstep = svc.mode == "lockstep";
     const auto& pp = sim_cfg.plant;
     Plant plant{dive::model::DivePlaneModel(pp), dive::model::DisturbanceGenerator(sim_cfg.disturbance),

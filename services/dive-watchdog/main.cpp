@@ -102,6 +102,22 @@ int main(int argc, char** argv) {
     dds::set_string(event.vehicle_id, common.vehicle_id);
     std::uint64_t cmd_seq = 0, event_seq = 0;
     bool override_registered = false;
+    // Every transition is published once (transient-local: late joiners get the current mode) and logged once.
+    auto publish = [&](const sv::SupervisorDecision& decision) {
+      spdlog::warn("mode {} ({}): {}", sv::to_string(decision.mode), sv::to_string(decision.reason), decision.detail);
+      if (decision.mode == sv::Mode::Nominal && override_registered) {
+        override_writer.unregister_instance(cmd);  // hand the planes back to the autopilot's writer
+        override_registered = false;
+      }
+      event.mode = to_wire(decision.mode);
+      event.reason = static_cast<dive_Reason>(decision.reason);
+      event.since_ns = dds::wall_clock_ns();
+      event.stamp_ns = event.since_ns;
+      event.seq = ++event_seq;
+      dds::set_string_truncated(event.detail, decision.detail);
+      event_writer.write(event);
+    };
+    publish(supervisor.decision());
 
     while (!shutdown.requested()) {
       waitset.wait(std::chrono::milliseconds(20));
@@ -181,19 +197,7 @@ int main(int argc, char** argv) {
       in.model_tracking_error_m = model_error_m;
       in.operator_resume = resume;
       const auto decision = supervisor.update(now, in);
-      if (!decision.changed) continue;
-      spdlog::warn("mode {} ({}): {}", sv::to_string(decision.mode), sv::to_string(decision.reason), decision.detail);
-      if (decision.mode == sv::Mode::Nominal && override_registered) {
-        override_writer.unregister_instance(cmd);  // hand the planes back to the autopilot's writer
-        override_registered = false;
-      }
-      event.mode = to_wire(decision.mode);
-      event.reason = static_cast<dive_Reason>(decision.reason);
-      event.since_ns = dds::wall_clock_ns();
-      event.stamp_ns = event.since_ns;
-      event.seq = ++event_seq;
-      dds::set_string_truncated(event.detail, decision.detail);
-      event_writer.write(event);
+      if (decision.changed) publish(decision);
     }
     spdlog::info("dive-watchdog: stopped in mode {}", sv::to_string(supervisor.mode()));
   } catch (const dive::config::ConfigError& e) {

@@ -14,6 +14,7 @@ SupervisorParams params() {
   SupervisorParams p;
   p.recovery_s = 10.0;
   p.clear_hold_s = 1.0;
+  p.start_in_backup = false;  // most cases start from NOMINAL; the start-up case below does not
   return p;
 }
 
@@ -233,4 +234,15 @@ TEST(SupervisorParams, ValidateNamesTheProblem) {
   EXPECT_TRUE(p.validate().empty());
   p.tracking_clear_m = 2.0;
   EXPECT_NE(p.validate().find("tracking_clear_m"), std::string::npos);
+}
+
+TEST(Supervisor, StartsInBackupAndHandsOverOnlyAfterTheRecoveryTime) {
+  Supervisor s(SupervisorParams{});  // start_in_backup defaults to true
+  EXPECT_EQ(s.mode(), Mode::Backup);
+  double t = 0.0;
+  auto d = run(s, t, 9.9, healthy());
+  EXPECT_EQ(d.mode, Mode::Backup);
+  d = run(s, t, 10.1, healthy());
+  EXPECT_EQ(d.mode, Mode::Nominal);
+  EXPECT_EQ(d.reason, Reason::Recovered);
 }

@@ -1,0 +1,137 @@
+#!/usr/bin/env python3
+"""Watchdog failover tests with the real processes (issue 4). Thresholds come from config/watchdog.yaml:
+status deadline 0.25 s, recovery 10 s, bumpless step 2 deg; the plant runs at 50 Hz x5 (4 ms wall period)."""
+import argparse
+import math
+import signal
+import sys
+import time
+
+from harness import Vehicle, reference_response
+
+FT = 0.3048
+DEADLINE_S, PERIOD_WALL_S, BUMPLESS_RAD = 0.25, 0.02 / 5, math.radians(2.0)
+
+
+def finite(s):
+    return all(math.isfinite(s[k]) for k in ("depth_m", "pitch_deg", "bow_deg", "stern_deg"))
+
+
+def manoeuvre_then_fault(v, fault_sig):
+    v.wait_mode("NOMINAL", 60)
+    r = v.divectl("depth", "10", "--unit", "ft", "--wait", "--json", "--timeout-s", "120")
+    assert r.returncode == 0, r.stderr
+    assert v.divectl("depth", "30", "--unit", "ft").returncode == 0
+    t_cmd = v.samples[-1][1]["sim_time_s"]
+    v.wait_for(lambda s: s["depth_m"] >= 15 * FT, 60, "depth 15 ft")
+    fault_ns = time.time_ns()
+    v.signal("dive-autopilot", fault_sig)
+    v.wait_mode("BACKUP", 10)
+    ev = v.status()["watchdog"]
+    detection_s = (ev["since_ns"] - fault_ns) * 1e-9
+    print(f"fault -> BACKUP in {detection_s:.3f} s ({ev['reason']}: {ev['detail']})")
+    assert ev["mode"] == "BACKUP", ev
+    assert detection_s <= DEADLINE_S + PERIOD_WALL_S + 0.02, detection_s
+    # Take-over: from the fault until 2 s (wall) after detection the vehicle stays within 2 ft of the
+    # reference-model response to the 10 -> 30 ft command, and nothing is NaN.
+    v.wait_for(lambda s: True, 5, "samples")
+    end_ns = ev["since_ns"] + 2_000_000_000
+    v.wait_for(lambda s: time.time_ns() > end_ns, 10, "2 s after detection")
+    window = v.samples_between(fault_ns, end_ns)
+    assert window, "no samples during take-over"
+    worst = max(abs(s["depth_m"] / FT - reference_response(s["sim_time_s"] - t_cmd, 10, 30)) for s in window)
+    print(f"take-over: {len(window)} samples, max |h - h_ref| = {worst:.3f} ft")
+    assert worst <= 2.0, worst
+    assert all(finite(s) for s in window)
+    return ev
+
+
+def recover(v, restart):
+    t0 = time.time_ns()
+    restart()
+    v.wait_mode("NOMINAL", 60)
+    ev = v.status()["watchdog"]
+    back_s = (ev["since_ns"] - t0) * 1e-9
+    step = float(ev["detail"].split("plane step ")[1].split()[0])
+    print(f"back to NOMINAL {back_s:.1f} s after restart ({ev['reason']}: {ev['detail']})")
+    assert ev["reason"] == "RECOVERED", ev
+    assert back_s >= 10.0, "recovery must wait for the autopilot to be healthy for recovery_s"
+    assert step <= BUMPLESS_RAD, step
+    # No plane jump at the hand-back beyond the bumpless bound between consecutive samples.
+    around = v.samples_between(ev["since_ns"] - 500_000_000, ev["since_ns"] + 1_000_000_000)
+    jumps = [max(abs(a["bow_deg"] - b["bow_deg"]), abs(a["stern_deg"] - b["stern_deg"])) for a, b in zip(around, around[1:])]
+    print(f"largest plane change between samples around the hand-back: {max(jumps):.3f} deg")
+    assert max(jumps) <= 2.0
+    v.wait_for(lambda s: abs(s["depth_m"] - 30 * FT) <= 0.02 * 30 * FT, 120, "settled at 30 ft")
+
+
+def kill_and_restart(a):
+    v = Vehicle(a.bin_dir, a.config)
+    try:
+        manoeuvre_then_fault(v, signal.SIGKILL)
+        recover(v, lambda: v.start("dive-autopilot"))
+    finally:
+        v.close()
+
+
+def freeze_and_thaw(a):
+    v = Vehicle(a.bin_dir, a.config)
+    try:
+        manoeuvre_then_fault(v, signal.SIGSTOP)
+        recover(v, lambda: v.signal("dive-autopilot", signal.SIGCONT))
+    finally:
+        v.close()
+
+
+def disturbance_10x(a):
+    # Paper Table 5: at 10x the L1 loop is not controlled. Start deep so the waves cannot lift the
+    # vehicle through the surface limit, command 30 ft deeper.
+    start_m = 20.0
+    v = Vehicle(a.bin_dir, a.config, ["--disturbance", "10", "--initial-depth-m", str(start_m)])
+    try:
+        v.wait_mode("NOMINAL", 60)
+        assert v.divectl("depth", str(start_m + 30 * FT)).returncode == 0
+        v.wait_mode("BACKUP", 120)
+        ev = v.status()["watchdog"]
+        print(f"10x: fallback {ev['reason']}: {ev['detail']}")
+        assert ev["reason"] in ("TRACKING_ERROR", "PREDICTION_ERROR", "SATURATION", "ESTIMATE_PINNED"), ev
+        t_end = v.samples[-1][1]["sim_time_s"] + 150
+        v.wait_for(lambda s: s["sim_time_s"] >= t_end, 120, "150 s more under the fallback")
+        samples = [s for (_, s) in v.samples]
+        assert all(finite(s) for s in samples)
+        worst_pitch = max(abs(s["pitch_deg"]) for s in samples)
+        depths = [s["depth_m"] for s in samples]
+        entries = sum(1 for p, q in zip(samples, samples[1:]) if p["mode"] != "BACKUP" and q["mode"] == "BACKUP")
+        print(f"10x: max |pitch| {worst_pitch:.3f} deg, depth {min(depths):.2f}..{max(depths):.2f} m, "
+              f"{entries} entries into BACKUP, final mode {samples[-1]['mode']}")
+        assert worst_pitch < 20.0 and 0.0 <= min(depths) and max(depths) <= 300.0
+        assert entries <= 3, "the latch stops the autopilot being handed the planes back again and again"
+    finally:
+        v.close()
+
+
+def malformed_commands(a):
+    # Bad requests are refused before publication and never move the mode.
+    v = Vehicle(a.bin_dir, a.config)
+    try:
+        v.wait_mode("NOMINAL", 60)
+        n = len(v.samples)
+        for bad in (["nan"], ["inf"], ["-1"], ["1e6"]):
+            assert v.divectl("depth", *bad).returncode == 2
+        v.wait_for(lambda s: len(v.samples) > n + 200, 30, "200 more samples")
+        modes = {s["mode"] for (_, s) in v.samples[n:]}
+        assert modes == {"NOMINAL"}, modes
+        assert all(abs(s["depth_m"]) < 1e-6 for (_, s) in v.samples[n:])
+    finally:
+        v.close()
+
+
+if __name__ == "__main__":
+    p = argparse.ArgumentParser()
+    p.add_argument("case", choices=["kill_and_restart", "freeze_and_thaw", "disturbance_10x", "malformed_commands"])
+    p.add_argument("--bin-dir", required=True)
+    p.add_argument("--config", required=True)
+    args = p.parse_args()
+    globals()[args.case](args)
+    print(f"{args.case}: passed")
+    sys.exit(0)
