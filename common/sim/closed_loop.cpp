@@ -27,6 +27,7 @@ SimResult run_scenario(const SimConfig& cfg, const std::function<void(const SimS
   MetricsAccumulator metrics(sc.target_depth_ft, sc.settling_band, sc.divergence_pitch_deg);
 
   model::PlantState state{};
+  state.depth_ft = sc.initial_depth_ft;
   model::PlaneActuator actuator(cfg.plant.plane_limit_deg / kDegPerRad, cfg.plant.plane_rate_limit_degps / kDegPerRad);
   autopilot.reset(controller_state(state, cfg.plant.speed_ftps));
   command.reset(state.depth_ft);

@@ -13,6 +13,7 @@
 namespace dive::sim {
 
 struct ScenarioParams {
+  double initial_depth_ft = 0.0;   // the paper starts at rest at the surface reference, x(0) = 0
   double target_depth_ft = 10.0;
   double uncertainty_au = 1.6;   // B0m = au * B0 (the controller's design matrix)
   double duration_s = 300.0;

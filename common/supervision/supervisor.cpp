@@ -151,10 +151,12 @@ SupervisorDecision Supervisor::update(double now_s, const SupervisorInputs& in) 
       }
       if (healthy_since_s_ < 0.0) healthy_since_s_ = now_s;
       const bool long_enough = now_s - healthy_since_s_ >= p_.recovery_s;
-      const bool bumpless = in.command_gap_rad <= p_.bumpless_max_step_rad;
       // A controller that keeps failing is not handed the planes again without an operator.
       const bool latched = static_cast<int>(fault_times_s_.size()) > p_.max_auto_recoveries;
       const bool acked = !(p_.require_operator_ack || latched) || resume_pending_;
+      // Hand back only at an instant where the law's command is within the bumpless step of the
+      // applied planes (under waves the L1 command fluctuates; the hand-back waits for a quiet moment).
+      const bool bumpless = in.command_gap_rad <= p_.bumpless_max_step_rad;
       if (long_enough && bumpless && acked) {
         std::snprintf(buf, sizeof buf, "autopilot healthy for %.1f s, plane step %.4f rad", now_s - healthy_since_s_,
                       in.command_gap_rad);

@@ -71,6 +71,7 @@ int main(int argc, char** argv) {
     bool in_control = true;
     std::optional<double> last_sim_time;
     std::uint32_t rejected = 0;
+    std::uint64_t last_request_id = 0, rejected_request_id = 0;
     std::string last_reject;
     std::uint64_t command_seq = 0, status_seq = 0;
     dive_HydroplaneCommand cmd{};
@@ -88,10 +89,12 @@ int main(int argc, char** argv) {
         if (!verdict.accepted) {
           ++rejected;
           last_reject = verdict.reason;
+          rejected_request_id = r.request_id;
           spdlog::warn("rejected reference request {}: {}", r.request_id, verdict.reason);
           continue;
         }
         target_ft = r.target_depth_m * dive::node::kFtPerM;
+        last_request_id = r.request_id;
         spdlog::info("reference request {}: target {:.2f} m ({:.2f} ft)", r.request_id, r.target_depth_m, *target_ft);
       }
       for (const auto& e : mode_reader.take()) {
@@ -121,7 +124,10 @@ int main(int argc, char** argv) {
           } else {
             if (!in_control) {
               law.set_command(dive::control::Vector2(s.bow_applied_rad, s.stern_applied_rad) / kRadPerDeg);
-              generator.reset(x(0), x(2));
+              // h_r = h + 2 zeta h'/omega makes the reference model ask for no acceleration at the
+              // vehicle's current motion, so the law agrees with the planes it is handed.
+              const auto& ap = sim_cfg.autopilot;
+              generator.reset(x(0) + 2.0 * ap.zeta1 * x(2) / ap.omega1_radps, x(2));
             }
             const double hr = generator.reference();
             law.update(x, dive::control::Vector2(hr, 0.0), dt);
@@ -159,6 +165,8 @@ int main(int argc, char** argv) {
         st.bow_command_rad = cmd.bow_rad;
         st.stern_command_rad = cmd.stern_rad;
         st.in_control = in_control;
+        st.reference_request_id = last_request_id;
+        st.rejected_request_id = rejected_request_id;
         status_writer.write(st);
       }
     }

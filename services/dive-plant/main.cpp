@@ -106,6 +106,7 @@ int main(int argc, char** argv) {
     auto last_valid_command = Clock::now();
     std::uint64_t rejected = 0, overruns = 0, timeouts = 0;
     bool timed_out = true;
+    std::string source;  // who drives the planes: logged on every change (failover evidence)
     // Takes every pending command; returns true if one answering `step` (lockstep) arrived.
     auto take_commands = [&](std::uint64_t step) {
       bool answered = false;
@@ -118,6 +119,10 @@ int main(int argc, char** argv) {
           continue;
         }
         command = {c.bow_rad, c.stern_rad};
+        if (const std::string src = dds::get_string(c.source_id); src != source) {
+          spdlog::info("command source '{}' -> '{}' at step {} (wall {} ns)", source, src, plant.step, dds::wall_clock_ns());
+          source = src;
+        }
         last_valid_command = Clock::now();
         if (timed_out) spdlog::info("commands from '{}' resumed", dds::get_string(c.source_id));
         timed_out = false;

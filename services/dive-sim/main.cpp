@@ -20,7 +20,7 @@ constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 
 struct RunOptions {
   std::string config_dir = "config";
-  std::optional<double> depth_ft, au, gamma, omega, command_omega, disturbance, duration_s, dt_s, substep_s,
+  std::optional<double> initial_depth_ft, depth_ft, au, gamma, omega, command_omega, disturbance, duration_s, dt_s, substep_s,
       noise_sample_s;
   std::optional<std::uint64_t> seed;
   bool nonlinear = false;
@@ -56,6 +56,7 @@ dive::sim::SimConfig build_config(const RunOptions& o) {
   dive::sim::SimConfig c = dive::config::load_sim_config(o.config_dir);
   auto& sc = c.scenario;
   if (o.depth_ft) sc.target_depth_ft = *o.depth_ft;
+  if (o.initial_depth_ft) sc.initial_depth_ft = *o.initial_depth_ft;
   if (o.au) sc.uncertainty_au = *o.au;
   if (o.gamma) c.autopilot.gamma = *o.gamma;
   if (o.omega) c.autopilot.omega1_radps = c.autopilot.omega2_radps = *o.omega;
@@ -148,6 +149,7 @@ int main(int argc, char** argv) {
 
   auto* run = app.add_subcommand("run", "Simulate one depth manoeuvre and print its metrics");
   run->add_option("--depth-ft", o.depth_ft, "Target depth h* (ft)")->check(kPositive);
+  run->add_option("--initial-depth-ft", o.initial_depth_ft, "Depth at rest at t = 0 (ft)")->check(kNonNegative);
   run->add_option("--au", o.au, "Uncertainty factor: design B0m = au * B0")->check(kPositive);
   run->add_option("--gamma", o.gamma, "Adaptation gain Gamma")->check(kPositive);
   run->add_option("--omega", o.omega, "Reference-model omega_i (rad/s)")->check(kPositive);

@@ -77,6 +77,9 @@ int main(int argc, char** argv) {
     dds::Writer<dive_HydroplaneCommand> standby(participant, command_topic, dds::find_profile(qos, "command_backup"));
     dds::Writer<dive_HydroplaneCommand> override_writer(participant, command_topic,
                                                        dds::find_profile(qos, "command_override"));
+    // Holds the mission: a restarted autopilot that missed the operator's request gets it again from here.
+    dds::Writer<dive_DepthReference> reference_writer(participant, reference_topic,
+                                                     dds::profile_for<dive_DepthReference>(qos));
     dds::Writer<dive_SupervisorEvent> event_writer(participant, event_topic, dds::profile_for<dive_SupervisorEvent>(qos));
     dds::WaitSet waitset(participant);
     dds::ReadCondition state_ready(state_reader), status_ready(status_reader), reference_ready(reference_reader),
@@ -94,6 +97,8 @@ int main(int argc, char** argv) {
     std::optional<dive_VehicleState> last_state;
     std::optional<dive_AutopilotStatus> last_status;
     std::optional<double> target_ft;
+    std::optional<dive_DepthReference> mission;
+    std::optional<Clock::time_point> last_resend;
     double model_error_m = 0.0;
     dive_HydroplaneCommand cmd{};
     dds::set_string(cmd.vehicle_id, common.vehicle_id);
@@ -102,6 +107,7 @@ int main(int argc, char** argv) {
     dds::set_string(event.vehicle_id, common.vehicle_id);
     std::uint64_t cmd_seq = 0, event_seq = 0;
     bool override_registered = false;
+    double last_debug_s = -1.0;
     // Every transition is published once (transient-local: late joiners get the current mode) and logged once.
     auto publish = [&](const sv::SupervisorDecision& decision) {
       spdlog::warn("mode {} ({}): {}", sv::to_string(decision.mode), sv::to_string(decision.reason), decision.detail);
@@ -121,14 +127,28 @@ int main(int argc, char** argv) {
 
     while (!shutdown.requested()) {
       waitset.wait(std::chrono::milliseconds(20));
-      const double now = seconds_since(t_start);
+      // Hold and recovery timers run on the vehicle's (simulated) time, so lockstep soaks and time-
+      // multiplied runs judge the dynamics as in real time; sample ages (deadlines) are wall time.
+      const double now = last_state ? last_state->sim_time_s : 0.0;
       bool resume = false;
       for (const auto& r : request_reader.take())
         if (dds::get_string(r.vehicle_id) == common.vehicle_id && r.kind == dive_OPERATOR_RESUME) resume = true;
       for (const auto& r : reference_reader.take())
         if (dds::get_string(r.vehicle_id) == common.vehicle_id && std::isfinite(r.target_depth_m) &&
-            r.target_depth_m >= svc.autopilot.min_depth_m && r.target_depth_m <= svc.autopilot.max_depth_m)
+            r.target_depth_m >= svc.autopilot.min_depth_m && r.target_depth_m <= svc.autopilot.max_depth_m) {
           target_ft = r.target_depth_m * dive::node::kFtPerM;
+          mission = r;
+        }
+      // Request ids are creation times (divectl stamps them), so "older than the mission" is a plain
+      // comparison; a newer id means the autopilot already has a request the watchdog has yet to see.
+      if (mission && last_status && last_status->reference_request_id < mission->request_id &&
+          (!last_resend || seconds_since(*last_resend) > 1.0)) {
+        spdlog::info("autopilot lacks request {} (target {:.2f} m): re-sending it", mission->request_id,
+                     mission->target_depth_m);
+        mission->stamp_ns = dds::wall_clock_ns();
+        reference_writer.write(*mission);
+        last_resend = Clock::now();
+      }
       for (const auto& s : status_reader.take())
         if (dds::get_string(s.vehicle_id) == common.vehicle_id) {
           last_status = s;
@@ -147,6 +167,7 @@ int main(int argc, char** argv) {
         const auto ps = dive::node::plant_state_from(s);
         const double rate_ft = s.depth_rate_mps * dive::node::kFtPerM;
         if (!target_ft) target_ft = ps.depth_ft;
+        if (!last_state) backup.track_from(ps, rate_ft);  // first sample: the backup holds where the vehicle is
         // Backup: slaved to the vehicle while the autopilot drives, so a take-over starts from here.
         if (nominal) backup.track_from(ps, rate_ft);
         const auto u = backup.update(ps, *target_ft, dt);
@@ -174,7 +195,7 @@ int main(int argc, char** argv) {
       }
 
       sv::SupervisorInputs in;
-      in.state_age_s = last_state_at ? seconds_since(*last_state_at) : now;
+      in.state_age_s = last_state_at ? seconds_since(*last_state_at) : seconds_since(t_start);
       in.state_finite = !last_state || dive::node::finite(*last_state);
       if (last_state) {
         in.depth_m = last_state->depth_m;
@@ -182,7 +203,7 @@ int main(int argc, char** argv) {
         in.depth_rate_mps = last_state->depth_rate_mps;
       }
       in.autopilot_alive = status_reader.liveliness_changed().alive_count > 0;
-      in.status_age_s = last_status_at ? seconds_since(*last_status_at) : now;  // none yet: since start
+      in.status_age_s = last_status_at ? seconds_since(*last_status_at) : seconds_since(t_start);  // none yet
       if (last_status) {
         in.autopilot_finite = last_status->healthy;
         in.prediction_error_norm = last_status->prediction_error_norm;
@@ -197,7 +218,27 @@ int main(int argc, char** argv) {
       in.model_tracking_error_m = model_error_m;
       in.operator_resume = resume;
       const auto decision = supervisor.update(now, in);
-      if (decision.changed) publish(decision);
+      if (spdlog::should_log(spdlog::level::debug) && std::abs(now - last_debug_s) >= 1.0) {
+        last_debug_s = now;
+        spdlog::debug("inputs: alive {} status_age {:.3f} finite {} pred {:.4f} bound 0x{:x} sat {}/{} model_err {:.3f} gap {:.4f}",
+                      in.autopilot_alive, in.status_age_s, in.autopilot_finite, in.prediction_error_norm,
+                      in.at_projection_bound, in.bow_saturated, in.stern_saturated, in.model_tracking_error_m,
+                      in.command_gap_rad);
+      }
+      if (!decision.changed) continue;
+      publish(decision);
+      if (decision.mode != sv::Mode::Nominal && cmd_seq > 0) {
+        // Take the planes now with the last computed command rather than at the next state sample.
+        if (decision.mode == sv::Mode::Safe) {
+          cmd.bow_rad = safe.bow_rad;
+          cmd.stern_rad = safe.stern_rad;
+          dds::set_string(cmd.source_id, "safe");
+        }
+        cmd.seq = ++cmd_seq;
+        cmd.stamp_ns = dds::wall_clock_ns();
+        override_writer.write(cmd);
+        override_registered = true;
+      }
     }
     spdlog::info("dive-watchdog: stopped in mode {}", sv::to_string(supervisor.mode()));
   } catch (const dive::config::ConfigError& e) {

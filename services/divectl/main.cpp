@@ -71,6 +71,9 @@ int depth_command(const dive::node::CommonOptions& o, double value, const std::s
               << cfg.cli.discovery_timeout_s << " s\n";
     return kNoAutopilot;
   }
+  auto status_topic = dds::make_topic<dive_AutopilotStatus>(s.participant, s.qos);
+  dds::Reader<dive_AutopilotStatus> status_reader(s.participant, status_topic,
+                                                 dds::profile_for<dive_AutopilotStatus>(s.qos));
   s.state_reader.take();  // only states after the request count
   dive_DepthReference ref{};
   dds::set_string(ref.vehicle_id, o.vehicle_id);
@@ -79,11 +82,27 @@ int depth_command(const dive::node::CommonOptions& o, double value, const std::s
   ref.seq = 1;
   ref.target_depth_m = target_m;
   writer.write(ref);
-  if (!json) std::cout << "requested depth " << target_m << " m (" << target_m * dive::node::kFtPerM << " ft)\n";
-  if (!wait) {
-    writer.wait_for_acks(discovery);
-    return kOk;
+  // Other readers (watchdog, recorder) may match first: only the autopilot's status echoing this
+  // request id proves it was received, so the writer (and its transient-local copy) stays until then.
+  bool acknowledged = false;
+  const auto ack_deadline = Clock::now() + discovery;
+  while (!acknowledged && Clock::now() < ack_deadline) {
+    status_reader.wait_for_data(std::chrono::milliseconds(100));
+    for (const auto& st : status_reader.take(256)) {
+      if (dds::get_string(st.vehicle_id) != o.vehicle_id) continue;
+      if (st.reference_request_id == ref.request_id) acknowledged = true;
+      if (st.rejected_request_id == ref.request_id) {
+        std::cerr << "divectl: the autopilot rejected the request: " << dds::get_string(st.last_reject_reason) << '\n';
+        return kUsage;
+      }
+    }
   }
+  if (!acknowledged) {
+    std::cerr << "divectl: the autopilot did not acknowledge the request within " << cfg.cli.discovery_timeout_s << " s\n";
+    return kNoAutopilot;
+  }
+  if (!json) std::cout << "requested depth " << target_m << " m (" << target_m * dive::node::kFtPerM << " ft)\n";
+  if (!wait) return kOk;
   // Metrics in the paper's units (ft, deg) from the state stream, time from the first state after the request.
   const double target_ft = target_m * dive::node::kFtPerM;
   dive::sim::MetricsAccumulator metrics(target_ft, cfg.cli.settle_band, 90.0);

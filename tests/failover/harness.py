@@ -10,13 +10,13 @@ import time
 
 
 class Vehicle:
-    def __init__(self, bin_dir, config, plant_args=(), domain=None):
+    def __init__(self, bin_dir, config, plant_args=(), domain=None, multiplier=5):
         self.bin, self.config = bin_dir, config
         self.env = dict(os.environ, DIVE_DOMAIN=str(domain if domain is not None else 1 + os.getpid() % 200),
                         DIVE_CONFIG=config, CYCLONEDDS_URI="file://" + os.path.join(config, "cyclonedds.xml"))
         self.logs = {}
         self.procs = {}
-        self.start("dive-plant", ["--mode", "realtime", "--time-multiplier", "5", *plant_args])
+        self.start("dive-plant", ["--mode", "realtime", "--time-multiplier", str(multiplier), *plant_args])
         self.start("dive-autopilot")
         self.start("dive-watchdog")
         self.samples = []  # (wall_ns, state dict with mode)

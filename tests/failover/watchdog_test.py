@@ -55,7 +55,8 @@ def recover(v, restart):
     step = float(ev["detail"].split("plane step ")[1].split()[0])
     print(f"back to NOMINAL {back_s:.1f} s after restart ({ev['reason']}: {ev['detail']})")
     assert ev["reason"] == "RECOVERED", ev
-    assert back_s >= 10.0, "recovery must wait for the autopilot to be healthy for recovery_s"
+    # recovery_s = 10 s of vehicle time = 2 s of wall time at the x5 multiplier.
+    assert back_s >= 10.0 / 5, "recovery must wait for the autopilot to be healthy for recovery_s"
     assert step <= BUMPLESS_RAD, step
     # No plane jump at the hand-back beyond the bumpless bound between consecutive samples.
     around = v.samples_between(ev["since_ns"] - 500_000_000, ev["since_ns"] + 1_000_000_000)
@@ -101,7 +102,7 @@ def disturbance_10x(a):
         assert all(finite(s) for s in samples)
         worst_pitch = max(abs(s["pitch_deg"]) for s in samples)
         depths = [s["depth_m"] for s in samples]
-        entries = sum(1 for p, q in zip(samples, samples[1:]) if p["mode"] != "BACKUP" and q["mode"] == "BACKUP")
+        entries = sum(1 for p, q in zip(samples, samples[1:]) if p["mode"] == "NOMINAL" and q["mode"] == "BACKUP")
         print(f"10x: max |pitch| {worst_pitch:.3f} deg, depth {min(depths):.2f}..{max(depths):.2f} m, "
               f"{entries} entries into BACKUP, final mode {samples[-1]['mode']}")
         assert worst_pitch < 20.0 and 0.0 <= min(depths) and max(depths) <= 300.0
