@@ -41,7 +41,7 @@ profiles:
     reliability: reliable
     max_blocking_s: 0.1
     history: keep_last
-    depth: 4                   # a short burst survives a slow reader; controllers take the latest
+    depth: 16                  # lockstep bursts to a recorder; controllers take the latest anyway
     durability: volatile
     deadline_s: 0.25
     liveliness: automatic
@@ -90,7 +90,7 @@ profiles:
     reliability: reliable
     max_blocking_s: 0.1
     history: keep_last
-    depth: 4
+    depth: 32                  # one per step; a recorder must lose none (soak target: 0 lost)
     durability: volatile
     deadline_s: 0.25           # only the autopilot writes it: a miss means the autopilot stalled
     liveliness: automatic

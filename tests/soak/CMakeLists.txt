@@ -1,0 +1,12 @@
+# Lockstep soaks of one simulated hour per profile (issue 5): PASS for calm, 1x and 5x; at 10x the
+# verdict is PASS when the watchdog's fallback engaged and the vehicle stayed within its limits.
+find_program(DEBIAN_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)  # python3-yaml/matplotlib are Debian's
+if(TARGET dive-record AND DEBIAN_PYTHON3)
+  foreach(profile calm sea-1x sea-5x sea-10x)
+    add_test(NAME soak_${profile}
+             COMMAND ${DEBIAN_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/dive-soak run ${PROJECT_SOURCE_DIR}/config/profiles/${profile}.yaml
+                     --mode lockstep --duration-s 3600 --out ${CMAKE_CURRENT_BINARY_DIR}/runs
+                     --bin-dir ${PROJECT_BINARY_DIR}/services --config ${PROJECT_SOURCE_DIR}/config)
+    set_tests_properties(soak_${profile} PROPERTIES TIMEOUT 900 LABELS soak RUN_SERIAL TRUE)
+  endforeach()
+endif()
