@@ -25,18 +25,21 @@ RUN apt-get update -qq \
  && rm -rf /var/lib/apt/lists/*
 
 WORKDIR /src
-# Only what the CMake build reads. The repo has no .dockerignore, so copying "." would drag in host build/
-# trees (whose CMakeCache.txt breaks configure here). Add new top-level source dirs to this list.
+# Only what the CMake build reads: copying "." would also drag in tests, docs and tools, and a host build/ tree
+# (whose CMakeCache.txt breaks configure here) wherever .dockerignore does not exclude it. Add new top-level
+# source dirs to this list.
 COPY CMakeLists.txt CMakePresets.json ./
 COPY common/ common/
 COPY idl/ idl/
 COPY services/ services/
-COPY config/ config/
-COPY docker/ docker/
 
 ARG DIVE_CMAKE_ARGS=""
 RUN cmake --preset default -DDIVE_BUILD_TESTS=OFF -DDIVE_BUILD_BENCH=OFF ${DIVE_CMAKE_ARGS} \
  && cmake --build --preset default
+
+# Not read by the compile: copied after it, so editing config/ or docker/ does not rebuild the C++.
+COPY config/ config/
+COPY docker/cyclonedds.xml docker/cyclonedds.xml
 
 # Stage: every built service binary that exists (dive-plant, dive-autopilot, dive-watchdog, divectl,
 # dive-record, dive-soak, dive-sim, ...), project shared libs if any, config, and the list of Debian
