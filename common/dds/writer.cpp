@@ -23,6 +23,13 @@ void WriterBase::write_raw(const void* sample) const {
   check(dds_write(handle(), sample), "dds_write", topic_name_);
 }
 
+bool WriterBase::try_write_raw(const void* sample) const {
+  const dds_return_t rc = dds_write(handle(), sample);
+  if (rc == DDS_RETCODE_TIMEOUT) return false;
+  check(rc, "dds_write", topic_name_);
+  return true;
+}
+
 void WriterBase::write_dispose_raw(const void* sample) const {
   check(dds_writedispose(handle(), sample), "dds_writedispose", topic_name_);
 }

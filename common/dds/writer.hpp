@@ -34,6 +34,7 @@ class WriterBase : public Entity {
   WriterBase(const Participant& participant, dds_entity_t topic, std::string topic_name,
              const QosProfile& profile);
   void write_raw(const void* sample) const;
+  bool try_write_raw(const void* sample) const;
   void write_dispose_raw(const void* sample) const;
   void dispose_raw(const void* sample) const;
   void unregister_raw(const void* sample) const;
@@ -49,6 +50,9 @@ class Writer : public WriterBase {
       : WriterBase(participant, topic.handle(), topic.name(), profile) {}
 
   void write(const T& sample) const { write_raw(&sample); }
+  // Like write(), but a full history that stays full for max_blocking_time (a stalled reliable
+  // reader) returns false instead of throwing: for loops that must keep running. Other errors throw.
+  [[nodiscard]] bool try_write(const T& sample) const { return try_write_raw(&sample); }
   // Writes the sample and disposes its instance (the key, i.e. the vehicle, is gone).
   void write_dispose(const T& sample) const { write_dispose_raw(&sample); }
   void dispose(const T& key) const { dispose_raw(&key); }

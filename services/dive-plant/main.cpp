@@ -92,14 +92,19 @@ int main(int argc, char** argv) {
 
     dive_VehicleState out{};
     dds::set_string(out.vehicle_id, common.vehicle_id);
-    std::uint64_t seq = 0;
+    std::uint64_t seq = 0, write_timeouts = 0;
+    // A reader that stops acknowledging (a SIGSTOPped or half-dead peer) can make a reliable write
+    // time out; the vehicle keeps running and the missed sample shows as a sequence gap downstream.
     auto publish = [&] {
       dive::node::fill_vehicle_state(out, plant.state, plant.actuator.angles(), pp.speed_ftps);
       out.step = plant.step;
       out.sim_time_s = static_cast<double>(plant.step) * plant.dt_s;
       out.seq = ++seq;
       out.stamp_ns = dds::wall_clock_ns();
-      state_writer.write(out);
+      if (!state_writer.try_write(out) && (++write_timeouts == 1 || write_timeouts % 100 == 0)) {
+        spdlog::warn("state write timed out at step {} (a reader is not acknowledging), {} so far", plant.step,
+                     write_timeouts);
+      }
     };
 
     dive::model::PlaneAngles command = safe;
@@ -169,8 +174,8 @@ int main(int argc, char** argv) {
       publish();
     }
     spdlog::info("dive-plant: stopped after {} steps ({:.1f} s simulated), {} overruns, {} rejected commands, "
-                 "{} command timeouts",
-                 plant.step, plant.step * plant.dt_s, overruns, rejected, timeouts);
+                 "{} command timeouts, {} state write timeouts",
+                 plant.step, plant.step * plant.dt_s, overruns, rejected, timeouts, write_timeouts);
   } catch (const dive::config::ConfigError& e) {
     spdlog::error("{}", e.what());
     return 2;

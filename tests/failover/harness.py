@@ -7,12 +7,16 @@ import signal
 import subprocess
 import threading
 import time
+import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
+from dds_domain import claim_domain  # noqa: E402
 
 
 class Vehicle:
     def __init__(self, bin_dir, config, plant_args=(), domain=None, multiplier=5):
         self.bin, self.config = bin_dir, config
-        self.env = dict(os.environ, DIVE_DOMAIN=str(domain if domain is not None else 1 + os.getpid() % 200),
+        self.env = dict(os.environ, DIVE_DOMAIN=str(domain if domain is not None else claim_domain()),
                         DIVE_CONFIG=config, CYCLONEDDS_URI="file://" + os.path.join(config, "cyclonedds.xml"))
         self.logs = {}
         self.procs = {}

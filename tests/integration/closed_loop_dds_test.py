@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Integration tests: the real dive-plant and dive-autopilot processes on loopback DDS, driven by divectl.
 
-Each case uses its own DDS domain (derived from the pid) so parallel runs do not meet, on the
+Each case uses its own DDS domain (an id locked by tools/dds_domain.py) so parallel runs do not meet, on the
 loopback interface only. Nothing sleeps for synchronisation: every wait is a process exit with a
 timeout, a repeated divectl query with a deadline, or a condition variable on a process's log.
 Paper targets (Table 3, h* = 10 ft, au = 1.6): Ts 120.2985 s, max bow 9.6232 deg, max stern 1.2490 deg.
@@ -15,13 +15,17 @@ import sys
 import threading
 import time
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
+from dds_domain import claim_domain  # noqa: E402
+
+DOMAIN = claim_domain()  # one per test process, held until it exits
 PAPER_TS, PAPER_BOW, PAPER_STERN = 120.2985, 9.6232, 1.2490
 
 
 def case_env(args):
     """Environment of every process of one case: a test-unique domain, the shipped Cyclone
     configuration pinned to the loopback interface (no test traffic leaves the host)."""
-    return dict(os.environ, DIVE_DOMAIN=str(100 + os.getpid() % 120), DIVE_CONFIG=args.config,
+    return dict(os.environ, DIVE_DOMAIN=str(DOMAIN), DIVE_CONFIG=args.config,
                 CYCLONEDDS_URI="file://" + os.path.join(args.config, "cyclonedds.xml"),
                 DIVE_DDS_AUTODETERMINE="false", DIVE_DDS_INTERFACE="lo")
 
