@@ -2,6 +2,7 @@
 add_library(dive_core
   model/dive_plane_model.cpp
   model/disturbance.cpp
+  model/environment.cpp
   control/lyapunov.cpp
   control/command_generator.cpp
   control/l1_autopilot.cpp
@@ -18,6 +19,7 @@ add_library(dive_config
   config/param_reader.cpp
   config/config_loader.cpp
   config/watchdog_config.cpp
+  config/environment_config.cpp
 )
 target_include_directories(dive_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dive_config PUBLIC dive_core yaml-cpp)

@@ -25,3 +25,9 @@ command_generator:            # eq (33): (s^2 + 2 zeta1 w1 s + w1^2)(s^2 + 2 zet
   zeta1: 1.0
   omega2_radps: 0.1
   zeta2: 1.0
+
+measurement_filter:           # dive-autopilot: first-order low-pass on each measurement before the law
+  depth_tau_s: 0.0            # 0 = off (the paper assumes perfect measurements). With sensor noise the
+  pitch_tau_s: 0.0            # paper's Gamma = 1000 adapts on the noise: see config/profiles/sensor-noise.yaml
+  depth_rate_tau_s: 0.0       # and docs/soak.md for the measured effect and the settings that cope.
+  pitch_rate_tau_s: 0.0

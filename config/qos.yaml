@@ -41,7 +41,9 @@ profiles:
     reliability: reliable
     max_blocking_s: 0.1
     history: keep_last
-    depth: 16                  # lockstep bursts to a recorder; controllers take the latest anyway
+    depth: 16                  # readers: lockstep bursts; controllers take the latest anyway
+    writer_depth: 1024         # the plant keeps 20 s (50 Hz) of unacknowledged state for a lagging
+                               # recorder: a loaded machine delays samples instead of losing them
     durability: volatile
     deadline_s: 0.25
     liveliness: automatic
@@ -91,6 +93,7 @@ profiles:
     max_blocking_s: 0.1
     history: keep_last
     depth: 32                  # one per step; a recorder must lose none (soak target: 0 lost)
+    writer_depth: 1024         # unacknowledged status kept for a lagging recorder (see state)
     durability: volatile
     deadline_s: 0.25           # only the autopilot writes it: a miss means the autopilot stalled
     liveliness: automatic

@@ -102,6 +102,12 @@ sim::SimConfig load_sim_config(const std::string& dir) {
   ParamReader ap_root(load_yaml_file(ap_file, true), ap_file, "");
   read_autopilot(ap_root.child("autopilot"), cfg.autopilot, cfg.scenario.uncertainty_au);
   read_command_generator(ap_root.child("command_generator"), cfg.command);
+  auto f = ap_root.child("measurement_filter");
+  f.number("depth_tau_s", cfg.measurement_filter.depth_tau_s, 0.0, 100.0, "s");
+  f.number("pitch_tau_s", cfg.measurement_filter.pitch_tau_s, 0.0, 100.0, "s");
+  f.number("depth_rate_tau_s", cfg.measurement_filter.depth_rate_tau_s, 0.0, 100.0, "s");
+  f.number("pitch_rate_tau_s", cfg.measurement_filter.pitch_rate_tau_s, 0.0, 100.0, "s");
+  f.reject_unknown();
   ap_root.reject_unknown();
   validate(cfg);
   return cfg;

@@ -26,6 +26,8 @@ class ParamReader {
   void text(const std::string& key, std::string& value, const std::set<std::string>& allowed = {});
   // A nested mapping (absent = empty, all defaults).
   ParamReader child(const std::string& key);
+  // Marks a key the caller reads itself (e.g. a list), so reject_unknown() accepts it.
+  void declare(const std::string& key) { declared_.insert(key); }
   // Throws if the mapping holds a key nobody declared (a typo must not silently use a default).
   void reject_unknown() const;
   [[nodiscard]] std::string where(const std::string& key) const;

@@ -31,6 +31,11 @@ bool QosProfile::validate(std::string& error) const {
     error = range_error("lease_s", 0.0, kDurationMaxS, lease_s);
     return false;
   }
+  if (writer_history_depth < 0 || writer_history_depth > kHistoryDepthMax) {
+    error = "writer_depth must be in [0, " + std::to_string(kHistoryDepthMax) + "] (got " +
+            std::to_string(writer_history_depth) + ")";
+    return false;
+  }
   if (history == History::KeepLast && (history_depth < 1 || history_depth > kHistoryDepthMax)) {
     error = "history_depth must be in [1, " + std::to_string(kHistoryDepthMax) + "] (got " +
             std::to_string(history_depth) + ")";

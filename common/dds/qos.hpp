@@ -29,6 +29,11 @@ struct QosProfile {
   double max_blocking_s = 0.1;      // reliable writers: how long write() may block on a full history
   History history = History::KeepLast;
   std::int32_t history_depth = 1;   // keep_last only
+  // keep_last writers only, 0 = history_depth. A writer keeps this many samples for reliable readers
+  // that have not acknowledged them yet (the recorder under load) while the readers' own history
+  // stays history_depth deep (controllers act on the latest). History is not a requested/offered
+  // policy, so the two may differ.
+  std::int32_t writer_history_depth = 0;
   Durability durability = Durability::Volatile;
   double deadline_s = 0.0;          // 0 = infinite (no deadline)
   Liveliness liveliness = Liveliness::Automatic;

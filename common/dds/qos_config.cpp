@@ -28,7 +28,7 @@ const EnumTable<Liveliness> kLiveliness{{"automatic", Liveliness::Automatic},
 const EnumTable<Ownership> kOwnership{{"shared", Ownership::Shared}, {"exclusive", Ownership::Exclusive}};
 
 const std::vector<std::string> kKeys{"base",     "reliability", "max_blocking_s", "history",   "depth",
-                                     "durability", "deadline_s", "liveliness",    "lease_s",   "ownership",
+                                     "writer_depth", "durability", "deadline_s", "liveliness",    "lease_s",   "ownership",
                                      "strength"};
 
 std::string join(const std::vector<std::string>& items) {
@@ -118,6 +118,8 @@ class Parser {
       p.history = enumerated(v, path, kHistory);
     } else if (key == "depth") {
       p.history_depth = static_cast<std::int32_t>(integer(v, path, 1, kHistoryDepthMax));
+    } else if (key == "writer_depth") {
+      p.writer_history_depth = static_cast<std::int32_t>(integer(v, path, 0, kHistoryDepthMax));
     } else if (key == "durability") {
       p.durability = enumerated(v, path, kDurability);
     } else if (key == "deadline_s") {

@@ -4,6 +4,7 @@
 #include <functional>
 #include <optional>
 
+#include "control/measurement_filter.hpp"
 #include "control/command_generator.hpp"
 #include "control/l1_autopilot.hpp"
 #include "model/disturbance.hpp"
@@ -28,6 +29,7 @@ struct SimConfig {
   model::DisturbanceParams disturbance;
   control::L1Params autopilot;
   control::CommandGeneratorParams command;
+  control::MeasurementFilterParams measurement_filter;  // dive-autopilot only (the batch runs are noise-free)
   ScenarioParams scenario;
 };
 

@@ -3,6 +3,8 @@
 // toward the last valid reference, L1 update, publish the command (answering the state's step) and status.
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+
 #include <numbers>
 
 #include "config/config_loader.hpp"
@@ -38,6 +40,7 @@ int main(int argc, char** argv) {
     dive::control::L1Autopilot law(sim_cfg.autopilot,
                                    dive::sim::design_input_matrix(plant_model, sim_cfg.scenario.uncertainty_au));
     dive::control::CommandGenerator generator(sim_cfg.command);
+    dive::control::MeasurementFilter measurement_filter(sim_cfg.measurement_filter);
     const double speed = sim_cfg.plant.speed_ftps;
 
     namespace dds = dive::dds;
@@ -110,7 +113,9 @@ int main(int argc, char** argv) {
           spdlog::warn("non-finite vehicle state (step {}) ignored", s.step);
           continue;
         }
-        const auto x = dive::sim::controller_state(dive::node::plant_state_from(s), speed);
+        const auto measured = dive::sim::controller_state(dive::node::plant_state_from(s), speed);
+        const double filter_dt = last_sim_time ? std::clamp(s.sim_time_s - *last_sim_time, 0.0, svc.max_dt_s) : 0.0;
+        const dive::control::Vector4 x = measurement_filter.update(measured, filter_dt);
         if (!last_sim_time) {  // first sample: initialise predictor and generator at the measured state
           law.reset(x);
           law.set_command(dive::control::Vector2(s.bow_applied_rad, s.stern_applied_rad) / kRadPerDeg);
@@ -166,6 +171,7 @@ int main(int argc, char** argv) {
         st.stern_command_rad = cmd.stern_rad;
         st.in_control = in_control;
         st.reference_request_id = last_request_id;
+        st.target_depth_m = target_ft ? *target_ft * dive::node::kMPerFt : 0.0;
         st.rejected_request_id = rejected_request_id;
         status_writer.write(st);
       }

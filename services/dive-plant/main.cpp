@@ -2,6 +2,9 @@
 // command (saturated; non-finite rejected; none for command_timeout_s -> safe angles), adds the
 // disturbance, publishes the state. --mode realtime (monotonic absolute deadlines) or lockstep
 // (advance one step only when the command answering the current step has arrived).
+// --environment FILE adds a soak profile's gust steps and sensor model (noise, dropped samples):
+// the published state is then the measurement; a dropped sample is simply not published (in
+// lockstep the plant then advances on the last command, as a vehicle would).
 #include <spdlog/spdlog.h>
 
 #include <chrono>
@@ -14,7 +17,9 @@
 #include "dds/shutdown.hpp"
 #include "dds/strings.hpp"
 #include "dds/waitset.hpp"
+#include "config/environment_config.hpp"
 #include "dds/writer.hpp"
+#include "model/environment.hpp"
 #include "model/plane_actuator.hpp"
 #include "node/cli_options.hpp"
 #include "node/service_config.hpp"
@@ -27,13 +32,18 @@ constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 struct Plant {
   dive::model::DivePlaneModel model;
   dive::model::DisturbanceGenerator disturbance;
+  dive::model::GustSchedule gusts;
   dive::model::PlaneActuator actuator;
   dive::model::PlantState state{};
   std::uint64_t step = 0;
   double dt_s;
   void advance(const dive::model::PlaneAngles& command) {
     const auto applied = actuator.apply(command, dt_s);
-    state = model.step_rk4(state, applied, disturbance.next(dt_s), dt_s);
+    auto d = disturbance.next(dt_s);
+    const auto gust = gusts.at(static_cast<double>(step) * dt_s);
+    d.force_z += gust.force_z;
+    d.moment_m += gust.moment_m;
+    state = model.step_rk4(state, applied, d, dt_s);
     ++step;
   }
 };
@@ -54,6 +64,9 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "Disturbance seed");
   app.add_option("--initial-depth-m", initial_depth_m, "Depth at start")->check(CLI::Range(0.0, 1000.0));
   app.add_option("--max-steps", max_steps, "Stop after this many steps (0 = run until signalled)");
+  std::string environment_file;
+  app.add_option("--environment", environment_file, "Gust steps and sensor model (YAML, see config/profiles)")
+      ->check(CLI::ExistingFile);
   CLI11_PARSE(app, argc, argv);
   dive::node::apply_logging(common);
 
@@ -68,7 +81,11 @@ int main(int argc, char** argv) {
     if (initial_depth_m) svc.initial_depth_m = *initial_depth_m;
     const bool lockstep = svc.mode == "lockstep";
     const auto& pp = sim_cfg.plant;
+    const auto environment =
+        environment_file.empty() ? dive::config::EnvironmentConfig{} : dive::config::load_environment(environment_file);
+    dive::model::SensorChannel sensor(environment.sensor);
     Plant plant{dive::model::DivePlaneModel(pp), dive::model::DisturbanceGenerator(sim_cfg.disturbance),
+                dive::model::GustSchedule(environment.gusts),
                 dive::model::PlaneActuator(pp.plane_limit_deg * kRadPerDeg, pp.plane_rate_limit_degps * kRadPerDeg),
                 {}, 0, 1.0 / svc.rate_hz};
     plant.state.depth_ft = svc.initial_depth_m * dive::node::kFtPerM;
@@ -87,24 +104,32 @@ int main(int argc, char** argv) {
     waitset.attach(command_ready);
     dds::ShutdownSignal shutdown(waitset);
 
-    spdlog::info("dive-plant: vehicle '{}' domain {} mode {} at {} Hz (dt {} s), disturbance {}x", common.vehicle_id,
-                 common.domain, svc.mode, svc.rate_hz, plant.dt_s, sim_cfg.disturbance.scale);
+    spdlog::info("dive-plant: vehicle '{}' domain {} mode {} at {} Hz (dt {} s), disturbance {}x, {} gust steps, "
+                 "sensor dropout probability {}",
+                 common.vehicle_id, common.domain, svc.mode, svc.rate_hz, plant.dt_s, sim_cfg.disturbance.scale,
+                 environment.gusts.size(), environment.sensor.dropout_probability);
 
     dive_VehicleState out{};
     dds::set_string(out.vehicle_id, common.vehicle_id);
     std::uint64_t seq = 0, write_timeouts = 0;
     // A reader that stops acknowledging (a SIGSTOPped or half-dead peer) can make a reliable write
     // time out; the vehicle keeps running and the missed sample shows as a sequence gap downstream.
-    auto publish = [&] {
-      dive::node::fill_vehicle_state(out, plant.state, plant.actuator.angles(), pp.speed_ftps);
-      out.step = plant.step;
-      out.sim_time_s = static_cast<double>(plant.step) * plant.dt_s;
+    auto send = [&] {  // (re)sends `out` with a fresh sequence number and stamp
       out.seq = ++seq;
       out.stamp_ns = dds::wall_clock_ns();
       if (!state_writer.try_write(out) && (++write_timeouts == 1 || write_timeouts % 100 == 0)) {
         spdlog::warn("state write timed out at step {} (a reader is not acknowledging), {} so far", plant.step,
                      write_timeouts);
       }
+    };
+    auto publish = [&] {  // returns false when the sensor model dropped this sample
+      const auto measured = sensor.measure(plant.state);
+      if (!measured) return false;
+      dive::node::fill_vehicle_state(out, *measured, plant.actuator.angles(), pp.speed_ftps);
+      out.step = plant.step;
+      out.sim_time_s = static_cast<double>(plant.step) * plant.dt_s;
+      send();
+      return true;
     };
 
     dive::model::PlaneAngles command = safe;
@@ -149,18 +174,18 @@ int main(int argc, char** argv) {
     const auto period = std::chrono::duration_cast<Clock::duration>(
         std::chrono::duration<double>(plant.dt_s / svc.time_multiplier));
     auto next = Clock::now() + period;
-    publish();
+    bool published = publish();
     while (!shutdown.requested() && !(max_steps && *max_steps > 0 && plant.step >= *max_steps)) {
-      if (lockstep) {
+      if (lockstep && published) {
         // Wait for the command answering this step; republish for late joiners.
         bool answered = take_commands(plant.step);
         while (!answered && !shutdown.requested()) {
           waitset.wait(std::chrono::duration_cast<dds::Duration>(resend));
           answered = take_commands(plant.step);
-          if (!answered) publish();
+          if (!answered) send();
         }
         if (!answered) break;
-      } else {
+      } else if (!lockstep) {
         std::this_thread::sleep_until(next);  // absolute deadline: no drift
         next += period;
         if (Clock::now() > next) {  // overran a whole period: count it, do not try to catch up
@@ -171,11 +196,11 @@ int main(int argc, char** argv) {
         apply_timeout();
       }
       plant.advance(command);
-      publish();
+      published = publish();
     }
     spdlog::info("dive-plant: stopped after {} steps ({:.1f} s simulated), {} overruns, {} rejected commands, "
-                 "{} command timeouts, {} state write timeouts",
-                 plant.step, plant.step * plant.dt_s, overruns, rejected, timeouts, write_timeouts);
+                 "{} command timeouts, {} state write timeouts, {} samples dropped by the sensor model",
+                 plant.step, plant.step * plant.dt_s, overruns, rejected, timeouts, write_timeouts, sensor.dropped());
   } catch (const dive::config::ConfigError& e) {
     spdlog::error("{}", e.what());
     return 2;

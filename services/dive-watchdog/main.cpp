@@ -139,6 +139,20 @@ int main(int argc, char** argv) {
           target_ft = r.target_depth_m * dive::node::kFtPerM;
           mission = r;
         }
+      // The operator's request can reach the autopilot and not the watchdog (divectl exits once the
+      // autopilot acknowledged, possibly before the watchdog's reader matched): adopt the mission
+      // from the autopilot's acknowledgement, so a later restart gets the target now flown.
+      if (last_status && last_status->reference_request_id > (mission ? mission->request_id : 0) &&
+          std::isfinite(last_status->target_depth_m)) {
+        dive_DepthReference adopted{};
+        dds::set_string(adopted.vehicle_id, common.vehicle_id);
+        adopted.request_id = last_status->reference_request_id;
+        adopted.target_depth_m = last_status->target_depth_m;
+        target_ft = adopted.target_depth_m * dive::node::kFtPerM;
+        mission = adopted;
+        spdlog::info("mission from the autopilot's acknowledgement: request {} (target {:.2f} m)", adopted.request_id,
+                     adopted.target_depth_m);
+      }
       // Request ids are creation times (divectl stamps them), so "older than the mission" is a plain
       // comparison; a newer id means the autopilot already has a request the watchdog has yet to see.
       if (mission && last_status && last_status->reference_request_id < mission->request_id &&

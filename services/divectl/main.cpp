@@ -215,7 +215,8 @@ int status_command(const dive::node::CommonOptions& o, bool json) {
                                    : nlohmann::json(nullptr)}};
   if (ap) {
     j["autopilot"] = {{"age_s", (now - ap->stamp_ns) * 1e-9}, {"healthy", ap->healthy},
-                      {"reference_depth_m", ap->reference_depth_m}, {"tracking_error_m", ap->tracking_error_m},
+                      {"target_depth_m", ap->target_depth_m}, {"reference_depth_m", ap->reference_depth_m},
+                      {"tracking_error_m", ap->tracking_error_m},
                       {"prediction_error_norm", ap->prediction_error_norm},
                       {"omega_hat", {ap->omega_hat[0], ap->omega_hat[1]}}, {"mu_hat", {ap->mu_hat[0], ap->mu_hat[1]}},
                       {"sigma_hat", {ap->sigma_hat[0], ap->sigma_hat[1]}}, {"at_projection_bound", ap->at_projection_bound},

@@ -8,6 +8,8 @@ add_executable(core_unit_test
   l1_autopilot_test.cpp
   supervisor_test.cpp
   backup_controller_test.cpp
+  environment_test.cpp
+  measurement_filter_test.cpp
 )
 target_link_libraries(core_unit_test PRIVATE dive_core GTest::gtest_main)
 gtest_discover_tests(core_unit_test)

@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "config/config_loader.hpp"
+#include "config/environment_config.hpp"
 
 using dive::config::ConfigError;
 using dive::config::load_sim_config;
@@ -70,4 +71,39 @@ TEST(Config, CrossFieldValidationRuns) {
 TEST(Config, MissingDirectoryMeansDefaults) {
   const auto cfg = load_sim_config("/nonexistent/dive/config");
   EXPECT_DOUBLE_EQ(cfg.plant.speed_ftps, 8.43);
+}
+
+namespace {
+std::string environment_error(const std::string& name, const std::string& text) {
+  const auto path = std::filesystem::temp_directory_path() / ("dive_env_test_" + name + ".yaml");
+  std::ofstream(path) << text;
+  try {
+    dive::config::load_environment(path.string());
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(EnvironmentConfig, ConvertsUserUnitsToModelUnits) {
+  const auto path = std::filesystem::temp_directory_path() / "dive_env_test_ok.yaml";
+  std::ofstream(path) << "gusts:\n  - {start_s: 60, duration_s: 30, force_z: 20000, moment_m: -5000}\n"
+                         "sensor: {depth_noise_std_m: 0.3048, pitch_noise_std_deg: 45, dropout_probability: 0.01}\n";
+  const auto env = dive::config::load_environment(path.string());
+  ASSERT_EQ(env.gusts.size(), 1u);
+  EXPECT_DOUBLE_EQ(env.gusts[0].start_s, 60.0);
+  EXPECT_DOUBLE_EQ(env.gusts[0].moment_m, -5000.0);
+  EXPECT_DOUBLE_EQ(env.sensor.depth_noise_std_ft, 1.0);  // 0.3048 m is 1 ft
+  EXPECT_NEAR(env.sensor.pitch_noise_std_rad, M_PI / 4, 1e-12);
+  EXPECT_DOUBLE_EQ(env.sensor.dropout_probability, 0.01);
+}
+
+TEST(EnvironmentConfig, BadEntriesNameTheirKey) {
+  EXPECT_NE(environment_error("gustkey", "gusts:\n  - {start_s: 1, duraton_s: 2}\n").find("gusts[0].duraton_s"),
+            std::string::npos);
+  EXPECT_NE(environment_error("range", "sensor: {dropout_probability: 1.5}\n").find("sensor.dropout_probability"),
+            std::string::npos);
+  EXPECT_NE(environment_error("list", "gusts: {start_s: 1}\n").find("gusts"), std::string::npos);
+  EXPECT_NE(environment_error("top", "wind: 3\n").find("wind"), std::string::npos);
 }

@@ -1,0 +1,53 @@
+#include "config/environment_config.hpp"
+
+#include <numbers>
+
+#include "config/param_reader.hpp"
+
+namespace dive::config {
+namespace {
+constexpr double kFtPerM = 1.0 / 0.3048;
+constexpr double kRadPerDeg = std::numbers::pi / 180.0;
+}  // namespace
+
+EnvironmentConfig load_environment(const std::string& path) {
+  const YAML::Node root_node = load_yaml_file(path, false);
+  ParamReader root(root_node, path, "");
+  EnvironmentConfig env;
+
+  const YAML::Node gusts = root_node["gusts"];
+  if (gusts && !gusts.IsSequence()) throw ConfigError(root.where("gusts") + ": must be a list of gust steps");
+  root.declare("gusts");  // a list: its entries are read one by one below
+  for (std::size_t i = 0; gusts && i < gusts.size(); ++i) {
+    ParamReader g(gusts[i], path, "gusts[" + std::to_string(i) + "]");
+    model::GustStep step;
+    g.number("start_s", step.start_s, 0.0, 1e9, "s");
+    g.number("duration_s", step.duration_s, 0.0, 1e9, "s");
+    g.number("force_z", step.force_z, -1e9, 1e9, "slug ft/s^2");
+    g.number("moment_m", step.moment_m, -1e12, 1e12, "slug ft^2/s^2");
+    g.reject_unknown();
+    env.gusts.push_back(step);
+  }
+
+  auto s = root.child("sensor");
+  double depth_m = 0.0, pitch_deg = 0.0, heave_mps = 0.0, rate_degps = 0.0;
+  std::int64_t max_samples = 1;
+  s.number("depth_noise_std_m", depth_m, 0.0, 100.0, "m");
+  s.number("pitch_noise_std_deg", pitch_deg, 0.0, 90.0, "deg");
+  s.number("heave_noise_std_mps", heave_mps, 0.0, 100.0, "m/s");
+  s.number("pitch_rate_noise_std_degps", rate_degps, 0.0, 1000.0, "deg/s");
+  s.number("dropout_probability", env.sensor.dropout_probability, 0.0, 0.99, "per sample");
+  s.integer("dropout_max_samples", max_samples, 1, 1000);
+  s.unsigned_integer("seed", env.sensor.seed);
+  s.reject_unknown();
+  env.sensor.depth_noise_std_ft = depth_m * kFtPerM;
+  env.sensor.pitch_noise_std_rad = pitch_deg * kRadPerDeg;
+  env.sensor.heave_noise_std_ftps = heave_mps * kFtPerM;
+  env.sensor.pitch_rate_noise_std_radps = rate_degps * kRadPerDeg;
+  env.sensor.dropout_max_samples = static_cast<std::uint32_t>(max_samples);
+  root.reject_unknown();
+  if (auto e = env.sensor.validate(); !e.empty()) throw ConfigError(path + ": sensor: " + e);
+  return env;
+}
+
+}  // namespace dive::config

@@ -1,0 +1,20 @@
+#pragma once
+// The scripted environment of a soak run (gust steps, sensor noise and dropouts), read from the
+// file dive-plant gets with --environment (dive-soak writes it from the profile's `gusts` and
+// `sensor` sections). User units in the file (m, deg); model units (ft, rad) out.
+#include <string>
+#include <vector>
+
+#include "model/environment.hpp"
+
+namespace dive::config {
+
+struct EnvironmentConfig {
+  std::vector<model::GustStep> gusts;
+  model::SensorParams sensor;
+};
+
+// Throws ConfigError naming the file and key for a bad or unknown entry.
+EnvironmentConfig load_environment(const std::string& path);
+
+}  // namespace dive::config

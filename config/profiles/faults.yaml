@@ -1,0 +1,27 @@
+# Fault injection on a 1x sea: the soak itself kills the autopilot mid-dive (SIGKILL, restarted 20 s later)
+# and freezes it during a hold (SIGSTOP, SIGCONT 15 s later), and kills the watchdog once (restarted 10 s later:
+# it comes back in BACKUP and hands the planes back after its recovery time). Every autopilot fault
+# must send the watchdog to BACKUP within max_detection_s of simulated time; faults are 600 s apart
+# so the watchdog's latch (max_auto_recoveries in its window) never engages. Times in simulated s,
+# applied at the first progress sample at or after them (about 5 s late in lockstep).
+name: faults
+initial_depth_m: 20.0
+disturbance: {scale: 1, seed: 41}
+commands:
+  period_s: 600
+  sequence:
+    - {at_s: 0, depth_m: 29.144}
+    - {at_s: 300, depth_m: 20.0}
+faults:
+  period_s: 1800
+  events:
+    - {at_s: 100, action: kill, target: dive-autopilot, for_s: 20}
+    - {at_s: 750, action: pause, target: dive-autopilot, for_s: 15}
+    - {at_s: 1350, action: kill, target: dive-watchdog, for_s: 10}
+pass:
+  max_detection_s: 1.0
+  max_settled_error_m: 0.6    # the backup flies some of each hold (it tracks a slower reference)
+  max_pitch_deg: 2.0
+  final_mode: NOMINAL
+  max_backup_fraction: 0.15
+  max_lost_samples: 0

@@ -1,0 +1,23 @@
+# Gust steps on a 1x sea: a heave force and a pitch moment switched on and held (a wave slam, a
+# density front), once at each held depth. The adaptive law must absorb them without the watchdog.
+# force_z 8000 slug ft/s^2 is about a third of what both planes at 30 deg can push; moment_m
+# 2e5 slug ft^2/s^2 about what the stern plane gives at 3 deg. Gust times count from the plant's start.
+name: gusts
+initial_depth_m: 20.0
+disturbance: {scale: 1, seed: 21}
+commands:
+  period_s: 600
+  sequence:
+    - {at_s: 0, depth_m: 29.144}
+    - {at_s: 300, depth_m: 20.0}
+gusts:
+  period_s: 600
+  steps:
+    - {at_s: 150, duration_s: 60, force_z: 8000, moment_m: 2.0e5}
+    - {at_s: 450, duration_s: 60, force_z: -8000, moment_m: -2.0e5}
+pass:
+  max_settled_error_m: 0.3
+  max_pitch_deg: 3.0
+  final_mode: NOMINAL
+  max_backup_fraction: 0.05
+  max_lost_samples: 0
