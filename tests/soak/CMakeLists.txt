@@ -1,8 +1,10 @@
-# Lockstep soaks of one simulated hour per profile (issue 5): PASS for calm, 1x and 5x; at 10x the
-# verdict is PASS when the watchdog's fallback engaged and the vehicle stayed within its limits.
+# Lockstep soaks of one simulated hour per profile in config/profiles (issue 5): PASS for calm, 1x
+# and 5x; at 10x the verdict is PASS when the watchdog's fallback engaged and the vehicle stayed
+# within its limits; gusts, sensor noise/dropouts, injected faults and a depth sequence judge
+# themselves by their own thresholds. About 30-70 s of wall time each.
 find_program(DEBIAN_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)  # python3-yaml/matplotlib are Debian's
 if(TARGET dive-record AND DEBIAN_PYTHON3)
-  foreach(profile calm sea-1x sea-5x sea-10x)
+  foreach(profile calm sea-1x sea-5x sea-10x gusts sensor-noise faults depth-sequence)
     add_test(NAME soak_${profile}
              COMMAND ${DEBIAN_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/dive-soak run ${PROJECT_SOURCE_DIR}/config/profiles/${profile}.yaml
                      --mode lockstep --duration-s 3600 --out ${CMAKE_CURRENT_BINARY_DIR}/runs
