@@ -9,6 +9,8 @@
 #               settling time within 0.5 % of 120.2985 s, max bow within 2 % of 9.6232 deg, stern 2 % of 1.2490
 #   4 kill      `docker kill` the autopilot -> watchdog BACKUP; restart (restart policy, else `docker start`) ->
 #               NOMINAL
+#   4b pause    `docker pause` the autopilot (cgroup freezer: a hung process) -> BACKUP; held; `docker unpause` ->
+#               NOMINAL
 #   5 netcut    `docker network disconnect` the autopilot -> BACKUP; held; `docker network connect` (same aliases)
 #               -> NOMINAL
 #   6 loss      20 % packet loss on the autopilot's interface for 60 s (netem in its network namespace; nftables
@@ -27,6 +29,7 @@
 #   DIVE_E2E_LOSS_PCT         packet loss in %                        (default 20)
 #   DIVE_E2E_LOSS_S           how long the loss lasts, wall s         (default 60)
 #   DIVE_E2E_CUT_S            how long the network cut lasts, wall s  (default 5)
+#   DIVE_E2E_PAUSE_S          how long the autopilot is paused, wall s (default 5)
 #   DIVE_E2E_TABLE3_ATTEMPTS  Table 3 attempts when one is invalidated by a watchdog BACKUP episode (default 2)
 #   DIVE_E2E_ARTIFACTS        directory for logs (default: a new /tmp/dive-e2e.XXXXXX, kept)
 #   DIVE_CONFIG_DIR           config mounted on /etc/dive in the services (default config/)
@@ -144,6 +147,7 @@ cleanup() {
   trap - EXIT INT TERM
   if [[ -n $WATCH_PID ]]; then kill "$WATCH_PID" 2>/dev/null; wait "$WATCH_PID" 2>/dev/null; fi
   loss_off
+  [[ -n ${AP_ID:-} ]] && docker unpause "$AP_ID" >/dev/null 2>&1  # a paused container would block down
   if [[ $DOWN_DONE -ne 1 ]]; then
     say "cleanup: ${COMPOSE[*]} -p $PROJECT down -v --remove-orphans"
     dc logs --no-color --timestamps >"$ART/compose.log" 2>&1
@@ -302,7 +306,7 @@ else
 fi
 if ((!up_ok)); then
   STEP_T0=$(now_ns)
-  for name in table3 kill netcut loss; do fail "$name" "not run: the stack did not come up"; done
+  for name in table3 kill pause netcut loss; do fail "$name" "not run: the stack did not come up"; done
 fi
 
 # ==================================================================================================== 3 table3
@@ -385,6 +389,39 @@ if ((up_ok)); then
     else
       fail kill "watchdog did not enter BACKUP within 15 s of docker kill (mode $S_MODE $S_REASON)$(crash_note)"
       docker start "$AP_ID" >/dev/null 2>&1
+    fi
+  fi
+
+  # ================================================================================================== 4b pause
+  PAUSE_S=${DIVE_E2E_PAUSE_S:-5}
+  step "4b pause: docker pause/unpause the autopilot (${PAUSE_S} s frozen)"
+  if require_nominal pause; then
+    t_pause=$(now_ns)
+    docker pause "$AP_ID" >/dev/null
+    if wait_mode BACKUP "$t_pause" 15; then
+      det=$(secs "$t_pause" "$S_SINCE")
+      reason_pause="$S_REASON"
+      say "BACKUP ($S_REASON) $det s after docker pause"
+      held_ok=1
+      while (( $(now_ns) < t_pause + PAUSE_S * 1000000000 )); do  # hold the freeze, watching it stays BACKUP
+        poll_status
+        [[ $S_MODE == BACKUP ]] || { held_ok=0; [[ $S_MODE == GONE ]] && break; }
+      done
+      t_un=$(now_ns)
+      docker unpause "$AP_ID" >/dev/null
+      if recover_nominal "$t_un" 60; then
+        rec=$(secs "$t_un" "$S_SINCE")
+        if ((held_ok)) && depth_ok "$S_DEPTH"; then
+          pass pause "BACKUP ($reason_pause) after $det s; unpaused at $(secs "$t_pause" "$t_un") s; NOMINAL ($S_REASON) $rec s after unpause$RESUME_NOTE; depth $S_DEPTH m"
+        else
+          fail pause "held BACKUP while paused: $held_ok; depth $S_DEPTH m$(crash_note)"
+        fi
+      else
+        fail pause "not NOMINAL within 60 s of the unpause (mode $S_MODE $S_REASON)$(crash_note)"
+      fi
+    else
+      fail pause "watchdog did not enter BACKUP within 15 s of docker pause (mode $S_MODE $S_REASON)$(crash_note)"
+      docker unpause "$AP_ID" >/dev/null 2>&1
     fi
   fi
 
