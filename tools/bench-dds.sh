@@ -14,8 +14,8 @@
 # 3. lockstep throughput: dive-autopilot + `dive-plant --mode lockstep --max-steps STEPS`, wall clock
 #    from start to exit of dive-plant; discovery (plant start -> first command, from the plant's log
 #    timestamps) is reported separately.
-# Every process uses config/cyclonedds.xml on the loopback interface; domains are derived from the pid
-# (override the first with BENCH_DOMAIN; it uses BENCH_DOMAIN .. BENCH_DOMAIN+3).
+# Every process uses config/cyclonedds.xml on the loopback interface, on four domain ids locked for the
+# run (the first free from BENCH_DOMAIN, default 1, up).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
@@ -35,8 +35,17 @@ command -v ddsperf >/dev/null || { echo "bench-dds: ddsperf not found (package c
 
 export CYCLONEDDS_URI="file://$root/config/cyclonedds.xml" DIVE_DDS_AUTODETERMINE=false DIVE_DDS_INTERFACE=lo
 export DIVE_CONFIG="$root/config" DIVE_LOG_LEVEL=info
-base="${BENCH_DOMAIN:-$((140 + ($$ % 22) * 4))}"
-d_latency=$base d_perf=$((base + 1)) d_perf_rate=$((base + 2)) d_lockstep=$((base + 3))
+# Four domain ids nobody else holds: the same flock directory as tools/dds_domain.py (tests, soaks).
+lock_dir="${DIVE_DOMAIN_LOCK_DIR:-/tmp/dive-dds-domains}"
+mkdir -p "$lock_dir"
+domains=()
+fd=20
+for ((id = ${BENCH_DOMAIN:-1}; id <= 230 && ${#domains[@]} < 4; id++)); do
+  eval "exec $fd>\"$lock_dir/$id.lock\""
+  if flock -n "$fd"; then domains+=("$id"); fd=$((fd + 1)); else eval "exec $fd>&-"; fi
+done
+((${#domains[@]} == 4)) || { echo "bench-dds: no 4 free DDS domain ids in $lock_dir" >&2; exit 2; }
+d_latency=${domains[0]} d_perf=${domains[1]} d_perf_rate=${domains[2]} d_lockstep=${domains[3]}
 
 tmp="$(mktemp -d)"
 pids=()
