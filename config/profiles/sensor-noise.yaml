@@ -6,7 +6,8 @@
 # The paper's law (Gamma = 1000) assumes perfect measurements: without the measurement filter this
 # profile fails (docs/soak.md: the estimates slam between their bounds, the watchdog takes over for
 # tracking error and latches BACKUP). The autopilot's measurement low-pass, set here, is what makes
-# the noise livable; the time constants are the middle of the range that passed (docs/soak.md).
+# the noise livable; the time constants are the middle of the range that passed (docs/soak.md). With
+# it alone the planes still chatter full-scale (RMS 92 / 198 deg/s); the law's kf = 1 cuts that 4x.
 name: sensor-noise
 initial_depth_m: 20.0
 disturbance: {scale: 1, seed: 31}
@@ -21,6 +22,7 @@ sensor:
 config:
   autopilot.yaml:
     measurement_filter: {depth_tau_s: 4.0, pitch_tau_s: 0.5, depth_rate_tau_s: 4.0, pitch_rate_tau_s: 0.5}
+    autopilot: {filter_gain_kf: 1.0}   # the law's low-pass D(s) = kf/s slower than the paper's 5: planes move 4x less
 commands:
   period_s: 600
   sequence:
