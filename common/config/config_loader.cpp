@@ -83,6 +83,14 @@ void read_command_generator(ParamReader r, control::CommandGeneratorParams& c) {
   r.reject_unknown();
 }
 
+void read_measurement_filter(ParamReader r, control::MeasurementFilterParams& f) {
+  r.number("depth_tau_s", f.depth_tau_s, 0.0, 100.0, "s");
+  r.number("pitch_tau_s", f.pitch_tau_s, 0.0, 100.0, "s");
+  r.number("depth_rate_tau_s", f.depth_rate_tau_s, 0.0, 100.0, "s");
+  r.number("pitch_rate_tau_s", f.pitch_rate_tau_s, 0.0, 100.0, "s");
+  r.reject_unknown();
+}
+
 void validate(const sim::SimConfig& cfg) {
   if (auto e = cfg.plant.validate(); !e.empty()) throw ConfigError("plant: " + e);
   if (auto e = cfg.disturbance.validate(); !e.empty()) throw ConfigError("disturbance: " + e);
@@ -102,12 +110,7 @@ sim::SimConfig load_sim_config(const std::string& dir) {
   ParamReader ap_root(load_yaml_file(ap_file, true), ap_file, "");
   read_autopilot(ap_root.child("autopilot"), cfg.autopilot, cfg.scenario.uncertainty_au);
   read_command_generator(ap_root.child("command_generator"), cfg.command);
-  auto f = ap_root.child("measurement_filter");
-  f.number("depth_tau_s", cfg.measurement_filter.depth_tau_s, 0.0, 100.0, "s");
-  f.number("pitch_tau_s", cfg.measurement_filter.pitch_tau_s, 0.0, 100.0, "s");
-  f.number("depth_rate_tau_s", cfg.measurement_filter.depth_rate_tau_s, 0.0, 100.0, "s");
-  f.number("pitch_rate_tau_s", cfg.measurement_filter.pitch_rate_tau_s, 0.0, 100.0, "s");
-  f.reject_unknown();
+  read_measurement_filter(ap_root.child("measurement_filter"), cfg.measurement_filter);
   ap_root.reject_unknown();
   validate(cfg);
   return cfg;

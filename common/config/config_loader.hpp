@@ -15,6 +15,7 @@ void read_plant(ParamReader r, model::PlantParams& p);
 void read_disturbance(ParamReader r, model::DisturbanceParams& d);
 void read_autopilot(ParamReader r, control::L1Params& a, double& uncertainty_au);
 void read_command_generator(ParamReader r, control::CommandGeneratorParams& c);
+void read_measurement_filter(ParamReader r, control::MeasurementFilterParams& f);
 
 // Runs the structs' own validate() and throws ConfigError naming the section.
 void validate(const sim::SimConfig& cfg);

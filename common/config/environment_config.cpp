@@ -1,14 +1,11 @@
 #include "config/environment_config.hpp"
 
-#include <numbers>
-
 #include "config/param_reader.hpp"
+#include "model/units.hpp"
 
 namespace dive::config {
-namespace {
-constexpr double kFtPerM = 1.0 / 0.3048;
-constexpr double kRadPerDeg = std::numbers::pi / 180.0;
-}  // namespace
+using model::kFtPerM;
+using model::kRadPerDeg;
 
 EnvironmentConfig load_environment(const std::string& path) {
   const YAML::Node root_node = load_yaml_file(path, false);

@@ -4,15 +4,15 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
 #include "dds/strings.hpp"
+#include "model/units.hpp"
 #include "node/wire.hpp"
 
 namespace dive::watchdog {
 namespace {
 namespace sv = supervision;
-constexpr double kRadPerDeg = std::numbers::pi / 180.0;
+using model::kRadPerDeg;
 constexpr auto kWaitSlice = std::chrono::milliseconds(20);  // supervisor update rate without traffic
 constexpr double kResendIntervalS = 1.0;                   // between re-sends of the mission
 
