@@ -1,13 +1,15 @@
 # dive-watchdog: detectors (with hysteresis), operating limits, mode logic, backup controller.
-# Thresholds were chosen from dive-sim runs (docs/soak.md / docs/reproduction.md): at 5x disturbance the
-# vehicle stays within 0.95 m of the reference-model response and the prediction error below 0.025;
-# at 10x (paper: not controlled) it leaves by 3 m and the prediction error reaches 0.14.
+# Thresholds were chosen from runs (docs/soak.md, docs/reproduction.md). Tracking envelope: over one-hour
+# soaks with the detector disabled (tools/envelope-margin.py), the paper's controlled 5x sea held the
+# vehicle up to 2.57 m (3 seeds, median manoeuvre 1.1-1.2 m) off the reference-model response for 2 s;
+# the uncontrolled 10x sea reached 5.9 m (median manoeuvre 3.2 m). 1.5 m tripped at 5x six times an hour.
+# Prediction error: below 0.025 at 5x, 0.14 at 10x.
 detectors:
   status_deadline_s: 0.25       # no autopilot status this long: frozen or dead (QoS deadline is the same)
   state_timeout_s: 2.0          # no vehicle state this long: SAFE
   saturation_hold_s: 10.0       # a plane at +-30 deg this long
-  tracking_envelope_m: 1.5      # |h - h_model| around the reference-model response
-  tracking_clear_m: 1.0
+  tracking_envelope_m: 3.0      # |h - h_model| around the reference-model response
+  tracking_clear_m: 2.0
   tracking_hold_s: 2.0
   prediction_error_bound: 0.08  # |x_hat - x| in controller units (ft, deg)
   prediction_error_clear: 0.04

@@ -34,8 +34,8 @@ struct SupervisorParams {
   double status_deadline_s = 0.25;      // no autopilot status for this long: frozen or dead
   double state_timeout_s = 2.0;         // no vehicle state for this long: SAFE
   double saturation_hold_s = 10.0;      // a plane at its limit this long
-  double tracking_envelope_m = 1.5;     // |h - h_model| around the reference-model response
-  double tracking_clear_m = 1.0;
+  double tracking_envelope_m = 3.0;     // |h - h_model| around the reference-model response
+  double tracking_clear_m = 2.0;
   double tracking_hold_s = 2.0;
   double prediction_error_bound = 0.08; // |x_hat - x| (controller units)
   double prediction_error_clear = 0.04;

@@ -21,8 +21,11 @@ def manoeuvre_then_fault(v, fault_sig):
     v.wait_mode("NOMINAL", 60)
     r = v.divectl("depth", "10", "--unit", "ft", "--wait", "--json", "--timeout-s", "120")
     assert r.returncode == 0, r.stderr
+    # The autopilot takes the command somewhere between divectl's start and its return (discovery and
+    # the acknowledgement can take a second of wall time on a loaded machine, five at x5): bracket it.
+    t_before = v.samples[-1][1]["sim_time_s"]
     assert v.divectl("depth", "30", "--unit", "ft").returncode == 0
-    t_cmd = v.samples[-1][1]["sim_time_s"]
+    t_after = v.samples[-1][1]["sim_time_s"]
     v.wait_for(lambda s: s["depth_m"] >= 15 * FT, 60, "depth 15 ft")
     fault_ns = time.time_ns()
     v.signal("dive-autopilot", fault_sig)
@@ -39,8 +42,14 @@ def manoeuvre_then_fault(v, fault_sig):
     v.wait_for(lambda s: time.time_ns() > end_ns, 10, "2 s after detection")
     window = v.samples_between(fault_ns, end_ns)
     assert window, "no samples during take-over"
-    worst = max(abs(s["depth_m"] / FT - reference_response(s["sim_time_s"] - t_cmd, 10, 30)) for s in window)
-    print(f"take-over: {len(window)} samples, max |h - h_ref| = {worst:.3f} ft")
+    def worst_for(t_cmd):
+        return max(abs(s["depth_m"] / FT - reference_response(s["sim_time_s"] - t_cmd, 10, 30)) for s in window)
+    # The command time in the bracket that the vehicle's response fits best (0.02 s = one plant step).
+    n = max(1, round((t_after - t_before) / 0.02))
+    worst, t_cmd = min((worst_for(t_before + (t_after - t_before) * k / n), t_before + (t_after - t_before) * k / n)
+                       for k in range(n + 1))
+    print(f"take-over: {len(window)} samples, max |h - h_ref| = {worst:.3f} ft "
+          f"(command at sim {t_cmd:.2f} s, bracket {t_before:.2f}..{t_after:.2f} s)")
     assert worst <= 2.0, worst
     assert all(finite(s) for s in window)
     return ev

@@ -103,7 +103,7 @@ INSTANTIATE_TEST_SUITE_P(
         FaultCase{"status deadline", [](SupervisorInputs& i) { i.status_age_s = 0.3; }, Reason::CommandDeadline, 0.02},
         FaultCase{"liveliness", [](SupervisorInputs& i) { i.autopilot_alive = false; }, Reason::LivelinessLost, 0.02},
         FaultCase{"non-finite", [](SupervisorInputs& i) { i.autopilot_finite = false; }, Reason::NonFinite, 0.02},
-        FaultCase{"tracking", [](SupervisorInputs& i) { i.model_tracking_error_m = 2.0; }, Reason::TrackingError, 2.02},
+        FaultCase{"tracking", [](SupervisorInputs& i) { i.model_tracking_error_m = 3.5; }, Reason::TrackingError, 2.02},
         FaultCase{"prediction", [](SupervisorInputs& i) { i.prediction_error_norm = 0.1; }, Reason::PredictionError, 2.02},
         FaultCase{"saturation", [](SupervisorInputs& i) { i.bow_saturated = true; }, Reason::Saturation, 10.02},
         FaultCase{"pinned", [](SupervisorInputs& i) { i.at_projection_bound = 4; }, Reason::EstimatePinned, 10.02},
@@ -121,7 +121,7 @@ TEST(Supervisor, BriefGlitchesBelowHoldTimesDoNotTrip) {
   Supervisor s(params());
   double t = 0.0;
   SupervisorInputs glitch = healthy();
-  glitch.model_tracking_error_m = 2.0;  // 1 s over the envelope, hold is 2 s
+  glitch.model_tracking_error_m = 3.5;  // 1 s over the envelope, hold is 2 s
   glitch.bow_saturated = true;          // 1 s saturated, hold is 10 s
   run(s, t, 1.0, healthy());
   auto d = run(s, t, 2.0, glitch);
@@ -232,7 +232,7 @@ TEST(Supervisor, LimitsPersistingUnderBackupGoSafe) {
 TEST(SupervisorParams, ValidateNamesTheProblem) {
   SupervisorParams p;
   EXPECT_TRUE(p.validate().empty());
-  p.tracking_clear_m = 2.0;
+  p.tracking_clear_m = 3.0;  // not below the 3.0 m envelope
   EXPECT_NE(p.validate().find("tracking_clear_m"), std::string::npos);
 }
 
