@@ -1,8 +1,9 @@
 # dive-watchdog: detectors (with hysteresis), operating limits, mode logic, backup controller.
-# Thresholds were chosen from runs (docs/soak.md, docs/reproduction.md). Tracking envelope: over one-hour
-# soaks with the detector disabled (tools/envelope-margin.py), the paper's controlled 5x sea held the
-# vehicle up to 2.57 m (3 seeds, median manoeuvre 1.1-1.2 m) off the reference-model response for 2 s;
-# the uncontrolled 10x sea reached 5.9 m (median manoeuvre 3.2 m). 1.5 m tripped at 5x six times an hour.
+# Thresholds were chosen from runs (docs/soak.md, docs/reproduction.md). Tracking envelope, from lockstep
+# soaks with the detector off (tools/envelope-margin.py: the largest error held for tracking_hold_s per
+# manoeuvre): the paper's controlled 5x sea, 84 manoeuvres over 7 seeds, at most 2.58 m (median 1.2 m);
+# its uncontrolled 10x, 24 manoeuvres over 7 seeds, 1.8-9.2 m, 17 of 24 above 3 m (the saturation
+# detector catches 10x too). 1.5 m tripped at 5x six times an hour and latched a CI soak.
 # Prediction error: below 0.025 at 5x, 0.14 at 10x.
 detectors:
   status_deadline_s: 0.25       # no autopilot status this long: frozen or dead (QoS deadline is the same)

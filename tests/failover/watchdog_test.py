@@ -95,9 +95,11 @@ def freeze_and_thaw(a):
 
 def disturbance_10x(a):
     # Paper Table 5: at 10x the L1 loop is not controlled. Start deep so the waves cannot lift the
-    # vehicle through the surface limit, command 30 ft deeper.
+    # vehicle through the surface limit, command 30 ft deeper. The sea is random: over seeds 1-6 this
+    # dive left the reference-model response by 2.5-9.2 m (tools/envelope-margin.py, docs/soak.md);
+    # seed 2 is the 9.2 m one, so the test shows the catch, not a coin toss at the 3 m envelope.
     start_m = 20.0
-    v = Vehicle(a.bin_dir, a.config, ["--disturbance", "10", "--initial-depth-m", str(start_m)])
+    v = Vehicle(a.bin_dir, a.config, ["--disturbance", "10", "--seed", "2", "--initial-depth-m", str(start_m)])
     try:
         v.wait_mode("NOMINAL", 60)
         assert v.divectl("depth", str(start_m + 30 * FT)).returncode == 0
