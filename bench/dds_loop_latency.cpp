@@ -33,6 +33,7 @@
 #include "dds/waitset.hpp"
 #include "dds/writer.hpp"
 #include "node/cli_options.hpp"
+#include "node/plant_link.hpp"
 
 namespace {
 namespace dds = dive::dds;
@@ -68,12 +69,9 @@ int main(int argc, char** argv) {
 
   try {
     const auto qos = dds::load_qos_profiles(common.config_dir + "/qos.yaml");
-    dds::Participant participant(common.domain);
-    auto state_topic = dds::make_topic<dive_VehicleState>(participant, qos);
-    auto command_topic = dds::make_topic<dive_HydroplaneCommand>(participant, qos);
-    dds::Writer<dive_VehicleState> state_writer(participant, state_topic, dds::profile_for<dive_VehicleState>(qos));
-    dds::Reader<dive_HydroplaneCommand> command_reader(participant, command_topic,
-                                                       dds::profile_for<dive_HydroplaneCommand>(qos));
+    dive::node::PlantLink link(common.domain, qos);
+    auto& state_writer = link.state_writer;
+    auto& command_reader = link.command_reader;
     const auto discovery = std::chrono::duration_cast<dds::Duration>(std::chrono::duration<double>(discovery_s));
     const auto t_discovery = Clock::now();
     if (!state_writer.wait_for_readers(1, discovery) || !command_reader.wait_for_writers(1, discovery)) {
@@ -83,7 +81,7 @@ int main(int argc, char** argv) {
     }
     const double discovery_ms = std::chrono::duration<double, std::milli>(Clock::now() - t_discovery).count();
 
-    dds::WaitSet waitset(participant);
+    dds::WaitSet waitset(link.participant);
     dds::ReadCondition command_ready(command_reader);
     waitset.attach(command_ready);
     dds::ShutdownSignal shutdown(waitset);

@@ -186,6 +186,15 @@ wait_mode() {
   done
   return 1
 }
+# hold_backup FROM_NS SECONDS: keeps polling until FROM_NS + SECONDS; HELD_OK=1 if the watchdog stayed in BACKUP
+# the whole time (a fault held open must not be handed back to the autopilot).
+hold_backup() {
+  HELD_OK=1
+  while (( $(now_ns) < $1 + $2 * 1000000000 )); do
+    poll_status
+    [[ $S_MODE == BACKUP ]] || { HELD_OK=0; [[ $S_MODE == GONE ]] && break; }
+  done
+}
 health() { docker inspect -f '{{if .State.Health}}{{.State.Health.Status}}{{else}}{{.State.Status}}{{end}}' "$1" 2>/dev/null; }
 # wait_healthy TIMEOUT_S ID...
 wait_healthy() {
@@ -402,19 +411,15 @@ if ((up_ok)); then
       det=$(secs "$t_pause" "$S_SINCE")
       reason_pause="$S_REASON"
       say "BACKUP ($S_REASON) $det s after docker pause"
-      held_ok=1
-      while (( $(now_ns) < t_pause + PAUSE_S * 1000000000 )); do  # hold the freeze, watching it stays BACKUP
-        poll_status
-        [[ $S_MODE == BACKUP ]] || { held_ok=0; [[ $S_MODE == GONE ]] && break; }
-      done
+      hold_backup "$t_pause" "$PAUSE_S"
       t_un=$(now_ns)
       docker unpause "$AP_ID" >/dev/null
       if recover_nominal "$t_un" 60; then
         rec=$(secs "$t_un" "$S_SINCE")
-        if ((held_ok)) && depth_ok "$S_DEPTH"; then
+        if ((HELD_OK)) && depth_ok "$S_DEPTH"; then
           pass pause "BACKUP ($reason_pause) after $det s; unpaused at $(secs "$t_pause" "$t_un") s; NOMINAL ($S_REASON) $rec s after unpause$RESUME_NOTE; depth $S_DEPTH m"
         else
-          fail pause "held BACKUP while paused: $held_ok; depth $S_DEPTH m$(crash_note)"
+          fail pause "held BACKUP while paused: $HELD_OK; depth $S_DEPTH m$(crash_note)"
         fi
       else
         fail pause "not NOMINAL within 60 s of the unpause (mode $S_MODE $S_REASON)$(crash_note)"
@@ -438,11 +443,7 @@ if ((up_ok)); then
       det=$(secs "$t_cut" "$S_SINCE")
       reason_cut="$S_REASON"
       say "BACKUP ($S_REASON) $det s after the disconnect"
-      held_ok=1
-      while (( $(now_ns) < t_cut + CUT_S * 1000000000 )); do  # hold the cut, watching it stays BACKUP
-        poll_status
-        [[ $S_MODE == BACKUP ]] || { held_ok=0; [[ $S_MODE == GONE ]] && break; }
-      done
+      hold_backup "$t_cut" "$CUT_S"
       alias_args=()
       for a in $aliases; do alias_args+=(--alias "$a"); done
       t_re=$(now_ns)
@@ -451,10 +452,10 @@ if ((up_ok)); then
       say "reconnected after $(secs "$t_cut" "$t_re") s at $ip_after$([[ $ip_after != "$ip_before" ]] && echo " (WAS $ip_before)")"
       if recover_nominal "$t_re" 60; then
         rec=$(secs "$t_re" "$S_SINCE")
-        if ((held_ok)) && depth_ok "$S_DEPTH"; then
+        if ((HELD_OK)) && depth_ok "$S_DEPTH"; then
           pass netcut "BACKUP ($reason_cut) after $det s; reconnected at $(secs "$t_cut" "$t_re") s; NOMINAL ($S_REASON) $rec s after reconnect$RESUME_NOTE; depth $S_DEPTH m"
         else
-          fail netcut "held BACKUP during the cut: $held_ok; depth $S_DEPTH m$(crash_note)"
+          fail netcut "held BACKUP during the cut: $HELD_OK; depth $S_DEPTH m$(crash_note)"
         fi
       else
         fail netcut "not NOMINAL within 60 s of the reconnect (mode $S_MODE $S_REASON, autopilot seen $S_AP)$(crash_note)"

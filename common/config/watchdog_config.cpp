@@ -1,13 +1,12 @@
 #include "config/watchdog_config.hpp"
 
-#include <numbers>
-
 #include "config/param_reader.hpp"
+#include "model/units.hpp"
 
 namespace dive::config {
 
 WatchdogConfig load_watchdog_config(const std::string& dir) {
-  constexpr double kRadPerDeg = std::numbers::pi / 180.0;
+  using model::kRadPerDeg;
   WatchdogConfig c;
   auto& s = c.supervisor;
   const std::string file = dir + "/watchdog.yaml";

@@ -1,10 +1,10 @@
 #include "control/l1_autopilot.hpp"
 
 #include <cmath>
-#include <numbers>
 #include <sstream>
 
 #include "control/lyapunov.hpp"
+#include "model/units.hpp"
 
 namespace dive::control {
 namespace {
@@ -38,9 +38,8 @@ std::string L1Params::validate() const {
 }
 
 Eigen::Matrix2d input_matrix_in_controller_units(const Eigen::Matrix2d& input_matrix_rad) {
-  constexpr double rad_per_deg = std::numbers::pi / 180.0;
   Eigen::Matrix2d b = input_matrix_rad;
-  b.row(0) *= rad_per_deg;  // ft/s^2 per rad -> per deg
+  b.row(0) *= model::kRadPerDeg;  // ft/s^2 per rad -> per deg
   // Pitch row: rad/s^2 per rad equals deg/s^2 per deg.
   return b;
 }

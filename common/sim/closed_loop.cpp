@@ -1,13 +1,13 @@
 #include "sim/closed_loop.hpp"
 
 #include <cmath>
-#include <numbers>
 
 #include "model/plane_actuator.hpp"
+#include "model/units.hpp"
 
 namespace dive::sim {
 
-constexpr double kDegPerRad = 180.0 / std::numbers::pi;
+using model::kDegPerRad;
 
 control::Vector4 controller_state(const model::PlantState& s, double speed_ftps) {
   const double depth_rate = s.heave_ftps * std::cos(s.pitch_rad) - speed_ftps * std::sin(s.pitch_rad);

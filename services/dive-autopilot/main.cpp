@@ -5,8 +5,6 @@
 
 #include <algorithm>
 
-#include <numbers>
-
 #include "config/config_loader.hpp"
 #include "dds/dive_topics.hpp"
 #include "dds/reader.hpp"
@@ -16,12 +14,13 @@
 #include "dds/writer.hpp"
 #include "node/cli_options.hpp"
 #include "node/service_config.hpp"
+#include "model/units.hpp"
 #include "node/wire.hpp"
 #include "reference_gate.hpp"
 #include "sim/closed_loop.hpp"
 
 namespace {
-constexpr double kRadPerDeg = std::numbers::pi / 180.0;
+using dive::model::kRadPerDeg;
 }
 
 int main(int argc, char** argv) {
@@ -114,15 +113,15 @@ int main(int argc, char** argv) {
           continue;
         }
         const auto measured = dive::sim::controller_state(dive::node::plant_state_from(s), speed);
-        const double filter_dt = last_sim_time ? std::clamp(s.sim_time_s - *last_sim_time, 0.0, svc.max_dt_s) : 0.0;
-        const dive::control::Vector4 x = measurement_filter.update(measured, filter_dt);
+        // Vehicle time since the last new state: 0 for the first, negative for an out-of-order one.
+        const double dt = last_sim_time ? s.sim_time_s - *last_sim_time : 0.0;
+        const dive::control::Vector4 x = measurement_filter.update(measured, std::clamp(dt, 0.0, svc.max_dt_s));
         if (!last_sim_time) {  // first sample: initialise predictor and generator at the measured state
           law.reset(x);
           law.set_command(dive::control::Vector2(s.bow_applied_rad, s.stern_applied_rad) / kRadPerDeg);
           generator.reset(x(0));
           if (!target_ft) target_ft = x(0);
         } else {
-          const double dt = s.sim_time_s - *last_sim_time;
           if (dt < svc.min_dt_s || dt > svc.max_dt_s) {
             // Republished or out-of-order state (lockstep resend): answer it with the held command.
             if (dt != 0.0) spdlog::debug("state step {}: dt {} s outside policy, held command", s.step, dt);

@@ -8,7 +8,6 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
-#include <numbers>
 #include <thread>
 
 #include "config/config_loader.hpp"
@@ -21,13 +20,15 @@
 #include "dds/writer.hpp"
 #include "model/environment.hpp"
 #include "model/plane_actuator.hpp"
+#include "model/units.hpp"
 #include "node/cli_options.hpp"
+#include "node/plant_link.hpp"
 #include "node/service_config.hpp"
 #include "node/wire.hpp"
 
 namespace {
 using Clock = std::chrono::steady_clock;
-constexpr double kRadPerDeg = std::numbers::pi / 180.0;
+using dive::model::kRadPerDeg;
 
 struct Plant {
   dive::model::DivePlaneModel model;
@@ -93,13 +94,10 @@ int main(int argc, char** argv) {
 
     namespace dds = dive::dds;
     const auto qos = dds::load_qos_profiles(common.config_dir + "/qos.yaml");
-    dds::Participant participant(common.domain);
-    auto state_topic = dds::make_topic<dive_VehicleState>(participant, qos);
-    auto command_topic = dds::make_topic<dive_HydroplaneCommand>(participant, qos);
-    dds::Writer<dive_VehicleState> state_writer(participant, state_topic, dds::profile_for<dive_VehicleState>(qos));
-    dds::Reader<dive_HydroplaneCommand> command_reader(participant, command_topic,
-                                                      dds::profile_for<dive_HydroplaneCommand>(qos));
-    dds::WaitSet waitset(participant);
+    dive::node::PlantLink link(common.domain, qos);
+    auto& state_writer = link.state_writer;
+    auto& command_reader = link.command_reader;
+    dds::WaitSet waitset(link.participant);
     dds::ReadCondition command_ready(command_reader);
     waitset.attach(command_ready);
     dds::ShutdownSignal shutdown(waitset);

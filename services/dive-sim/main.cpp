@@ -7,16 +7,16 @@
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
-#include <numbers>
 #include <optional>
 
 #include "config/config_loader.hpp"
+#include "model/units.hpp"
 #include "sim/reproduction.hpp"
 
 namespace {
 
 constexpr int kExitUsage = 2;
-constexpr double kDegPerRad = 180.0 / std::numbers::pi;
+using dive::model::kDegPerRad;
 
 struct RunOptions {
   std::string config_dir = "config";

@@ -9,7 +9,6 @@
 #include <cmath>
 #include <iostream>
 #include <nlohmann/json.hpp>
-#include <numbers>
 
 #include "dds/dive_topics.hpp"
 #include "dds/reader.hpp"
@@ -17,6 +16,7 @@
 #include "dds/strings.hpp"
 #include "dds/waitset.hpp"
 #include "dds/writer.hpp"
+#include "model/units.hpp"
 #include "node/cli_options.hpp"
 #include "node/service_config.hpp"
 #include "node/wire.hpp"
@@ -26,7 +26,7 @@ namespace {
 namespace dds = dive::dds;
 using Clock = std::chrono::steady_clock;
 constexpr int kOk = 0, kTimedOut = 1, kUsage = 2, kNoAutopilot = 3;
-constexpr double kDegPerRad = 180.0 / std::numbers::pi;
+using dive::model::kDegPerRad;
 
 struct Session {
   dds::QosProfiles qos;
