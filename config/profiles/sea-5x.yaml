@@ -9,7 +9,7 @@ commands:
     - {at_s: 300, depth_m: 20.0}
 pass:
   # Settled error 200 s after each command, waves included: 0.775 m when the L1 law flies the dives;
-  # 1.02 m in a CI run where a saturation take-over held the slower backup in a dive for ~130 s (the
+  # 1.02 m in a CI run where a saturation take-over held the slower backup in a dive for ~190 s (the
   # bumpless hand-back waits for planes banging at +-30 deg to come within 2 deg). 1.0 failed that run.
   max_settled_error_m: 1.5
   max_pitch_deg: 5.0
