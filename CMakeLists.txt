@@ -18,12 +18,32 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(spdlog REQUIRED)
 
+# --version's git revision, re-read at every build (a commit without a re-configure still shows);
+# "unknown" without git unless DIVE_GIT_REVISION names it (a build from a tree without .git, e.g. an image).
+# The header is rewritten only when its text changes.
+set(DIVE_GIT_REVISION "" CACHE STRING "Git revision for --version when the source tree has no .git (empty: ask git)")
+set(DIVE_BUILD_INFO_DIR ${PROJECT_BINARY_DIR}/generated)
+add_custom_target(dive_build_info
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${DIVE_BUILD_INFO_DIR}/dive_build_info.h
+          -DVERSION=${PROJECT_VERSION} -DREVISION=${DIVE_GIT_REVISION} -P ${PROJECT_SOURCE_DIR}/common/node/build_info.cmake
+  BYPRODUCTS ${DIVE_BUILD_INFO_DIR}/dive_build_info.h
+  COMMENT "git revision for --version" VERBATIM)
+
 add_subdirectory(common)
 if(DIVE_BUILD_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/idl/CMakeLists.txt)
   find_package(CycloneDDS REQUIRED)
   add_subdirectory(idl)
 endif()
 add_subdirectory(services)
+include(tools/envelope-replay/CMakeLists.txt OPTIONAL)  # tooling only: the service image copies no tools/
+
+# cmake --install: the binaries (each service's own install(TARGETS) -> bin), the default config and the
+# compose file with the Cyclone XML it mounts (its ../config is then share/dive/config). The installed
+# binaries find the config at <exe>/../share/dive/config (node/install_paths.hpp): hence the literal
+# bin/ and share/, not GNUInstallDirs, whose DATADIR a distribution may move.
+install(DIRECTORY config/ DESTINATION share/dive/config)
+install(FILES docker/docker-compose.yml docker/cyclonedds.compose.xml
+        DESTINATION share/dive/docker)
 
 if(DIVE_BUILD_TESTS)
   enable_testing()

@@ -66,10 +66,11 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   dive::node::apply_logging(common);
+  if (const int rc = dive::node::check_security(common, "plant", "dds_loop_latency")) return rc;  // stands in for the plant
 
   try {
     const auto qos = dds::load_qos_profiles(common.config_dir + "/qos.yaml");
-    dive::node::PlantLink link(common.domain, qos);
+    dive::node::PlantLink link(dive::node::make_participant(common), qos);
     auto& state_writer = link.state_writer;
     auto& command_reader = link.command_reader;
     const auto discovery = std::chrono::duration_cast<dds::Duration>(std::chrono::duration<double>(discovery_s));

@@ -3,10 +3,12 @@ add_library(dive_core
   model/dive_plane_model.cpp
   model/disturbance.cpp
   model/environment.cpp
+  model/world.cpp
   control/lyapunov.cpp
   control/command_generator.cpp
   control/l1_autopilot.cpp
   control/backup_controller.cpp
+  control/depth_autopilot.cpp
   supervision/supervisor.cpp
   sim/closed_loop.cpp
   sim/metrics.cpp
@@ -30,7 +32,14 @@ endif()
 
 # Service edge: wire adapters and service settings (needs the generated IDL types).
 if(TARGET dive_dds)
-  add_library(dive_node node/wire.cpp node/service_config.cpp node/cli_options.cpp)
+  add_library(dive_node node/wire.cpp node/service_config.cpp node/cli_options.cpp node/heartbeat.cpp
+    node/install_paths.cpp node/version.cpp)
   target_include_directories(dive_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  # --version (node/version.cpp): the header with the git revision, rewritten at every build when it changes.
+  target_include_directories(dive_node PRIVATE ${DIVE_BUILD_INFO_DIR})
+  add_dependencies(dive_node dive_build_info)
+  # Default config lookup (node/install_paths.cpp): the source tree's config/, for binaries run from the build tree.
+  set_property(SOURCE node/install_paths.cpp APPEND PROPERTY
+    COMPILE_DEFINITIONS DIVE_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
   target_link_libraries(dive_node PUBLIC dive_core dive_config dive_dds spdlog::spdlog CLI11::CLI11)
 endif()

@@ -11,9 +11,13 @@ autopilot:
   lyapunov_q: 500.0           # Q = q I4 in P Am + Am^T P = -Q
   filter_gain_kf: 5.0         # low-pass D(s) = kf / s
   omega_initial: 1.0e-4       # Omega_hat(0) = 1e-4 I
-  plane_limit_deg: 30.0
+  # (The law saturates at the one plane limit, plant.yaml plant.plane_limit_deg.)
   max_substep_s: 0.001        # RK4 sub-step of the law between samples
   predictor_uses_applied_input: true
+  # The law's depth origin follows the vehicle: moved (bumplessly) to its depth when it is farther than
+  # this from it. 0 = the paper's fixed origin at the surface, under which the law degrades with depth
+  # (L1Autopilot::move_depth_origin; docs/reproduction.md, "Depth origin").
+  depth_origin_span_m: 30.0
   projection:
     epsilon: 1.0e-4
     omega: {lower: 1.0e-4, upper: 20.0}

@@ -37,10 +37,15 @@
       <Peers>
         <Peer address="localhost" />
       </Peers>
-      <!-- How long a silent remote participant (a crashed or killed service) and its readers and
-           writers are kept before they are dropped; the default is 10 s. Writer liveliness has its
-           own, shorter leases (config/qos.yaml), so this only speeds up cleanup and rediscovery. -->
-      <LeaseDuration>2 s</LeaseDuration>
+      <!-- How long a silent remote participant (a crashed, killed or paused service) and its readers and
+           writers are kept before they are dropped. 10 s, Cyclone's default; it was 2 s. Measured with DDS
+           Security (issue 10): a participant dropped by lease expiry has to redo the authentication handshake
+           when it speaks again, and in libddsc 0.10.2 that handshake timed out ("fsm: handshake ... failed:
+           (1) Timed out") and was not retried, so after a 3 s SIGSTOP of the plant, or a >2 s freeze of the
+           autopilot, plant and autopilot never matched again (restart_plant_pause_*, failover_freeze_and_thaw
+           failed; both pass at 10 s). Failover does not wait for this lease: writer liveliness has its own,
+           shorter leases (config/qos.yaml), and a restarted process is a new participant. -->
+      <LeaseDuration>10 s</LeaseDuration>
     </Discovery>
     <Tracing>
       <Verbosity>${CYCLONEDDS_VERBOSITY:-warning}</Verbosity>

@@ -33,6 +33,11 @@
 # ownership: for that the watchdog writes with "command_override" (strength 30), and unregisters
 # that instance (Writer::unregister_instance) to hand control back after an operator resume.
 #
+# The plant obeys only command writers whose offered strength is one of the "command" and
+# "command_*" profiles' strengths below (today 20, 10, 30; node::command_writer_strengths): a writer
+# offering any other strength, e.g. a script at 1000, is refused and counted (PlantStatus
+# commands_foreign, foreign_command_writers). Adding a command writer means adding a command_* profile.
+#
 # Transient-local data lives in the writer (Cyclone has no durability service for this): a late
 # joiner gets the last reference or event only while the process that wrote it is running.
 
@@ -117,6 +122,18 @@ profiles:
     history: keep_all          # never drop a request
     durability: volatile       # a watchdog started later must not act on an old resume
     deadline_s: 0
+    liveliness: automatic
+    lease_s: 0
+    ownership: shared
+
+  plant_status:                # plant -> CLI, recorder, benches (counters, command source and its changes)
+    reliability: reliable
+    max_blocking_s: 0.1
+    history: keep_last
+    depth: 8                   # periodic (plant.status_period_s) plus one per source change: a recorder
+                               # keeps every one, a late joiner (divectl status) gets the latest few
+    durability: transient_local  # `divectl status` joins late and must see the current counters at once
+    deadline_s: 0              # not a control input: nobody fails over on it
     liveliness: automatic
     lease_s: 0
     ownership: shared

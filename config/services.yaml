@@ -1,20 +1,30 @@
 # Service settings: clock mode and rates, timeouts, operating range. All keys optional.
 plant:
   mode: realtime              # realtime (monotonic clock, absolute deadlines) | lockstep (advance on command)
-  rate_hz: 50.0               # 50 Hz: Table 3 holds over DDS (a 20 ms sample with 1 ms law sub-steps)
+  rate_hz: 50.0               # 50 Hz: Table 3 holds over DDS (a 20 ms sample with 1 ms law sub-steps); the step
+                              # must be n or 1/n times plant.yaml disturbance.noise_sample_time_s (checked)
   time_multiplier: 1.0        # realtime: simulated s per wall s
   command_timeout_s: 0.5      # no valid command for this long: planes to the safe angles
-  safe_bow_deg: 0.0
+  safe_bow_deg: 0.0           # within plant.yaml plant.plane_limit_deg (checked)
   safe_stern_deg: 0.0
   lockstep_resend_s: 0.2
   initial_depth_m: 0.0
+  status_period_s: 1.0        # PlantStatus (counters, command source) every this many wall s, and at once
+                              # on every command-source change
 autopilot:
-  min_depth_m: 0.0            # references outside [min, max] are rejected
-  max_depth_m: 300.0
+  # The accepted depth range is not set here: it is watchdog.yaml operating_limits.[min,max]_depth_m
+  # shrunk by operating_limits.target_margin_m (today [0, 299] m), so there is one max depth.
+  max_depth_rate_mps: 0.25    # reference rate limit for requests carrying 0 and the largest one accepted:
+                              # level-pitch heave with the bow at 30 deg holds 0.28 m/s; the paper's 30 ft
+                              # step peaks at 0.205 m/s (unchanged); below the watchdog's 2 m/s limit (checked)
   max_reference_age_s: 10.0   # a reference stamped earlier than this is stale and rejected
   min_dt_s: 0.0001            # dt from the state's sim time; outside [min, max] the sample is skipped
   max_dt_s: 0.2
 cli:
   settle_band: 0.02           # paper: 2 % of the target
+  settle_band_min_m: 0.1      # the band is never narrower than this (a surface target, 0 m, has no 2 %)
   settle_hold_s: 20.0         # inside the band this long (simulated) = settled
   discovery_timeout_s: 5.0
+security:                     # DDS Security (docs/security.md); --keystore/DIVE_KEYSTORE and --insecure/DIVE_INSECURE override
+  keystore: ""                # keystore root made by tools/dive-keystore init DIR; relative = against the cwd; "" = none given
+  insecure: false             # true runs WITHOUT DDS Security (anyone on the network can command the vehicle): never aboard

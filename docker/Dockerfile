@@ -21,6 +21,7 @@ RUN apt-get update -qq \
       build-essential cmake ninja-build pkg-config git ca-certificates \
       cyclonedds-dev cyclonedds-tools libcycloneddsidl0 \
       libeigen3-dev libspdlog-dev libfmt-dev libcli11-dev libyaml-cpp-dev nlohmann-json3-dev \
+      libssl-dev \
       ${EXTRA_BUILD_PACKAGES} \
  && rm -rf /var/lib/apt/lists/*
 
@@ -80,24 +81,36 @@ FROM debian:bookworm-slim AS runtime
 SHELL ["/bin/bash", "-o", "pipefail", "-c"]
 ENV DEBIAN_FRONTEND=noninteractive
 
+# openssl: tools/dive-keystore (the compose service `keystore` makes the DDS Security credentials with it;
+# the services need only libcrypto, found by ldd above). The security plugins Cyclone dlopens
+# (libdds_security_{auth,ac,crypto}.so) ship in libddsc0debian, which ldd finds as the owner of libddsc.
 # cyclonedds-tools (~0.5 MB: ddsperf, idlc) helps debug discovery: `ddsperf pong` in one container and
 # `ddsperf -D 5 ping` in another on the same network print round-trip times once they discover each other.
 ARG WITH_DDS_TOOLS=1
 COPY --from=build /opt/dive/share/runtime-packages.txt /tmp/runtime-packages.txt
 RUN apt-get update -qq \
  && apt-get install -y -qq --no-install-recommends \
-      $(cat /tmp/runtime-packages.txt) procps \
+      $(cat /tmp/runtime-packages.txt) procps openssl \
       $( [[ $WITH_DDS_TOOLS == 1 ]] && echo cyclonedds-tools ) \
  && rm -rf /var/lib/apt/lists/* /tmp/runtime-packages.txt
 
 RUN groupadd --gid 10001 dive \
  && useradd --uid 10001 --gid dive --no-log-init --home-dir /var/lib/dive --create-home --shell /usr/sbin/nologin dive \
- && install -d -o dive -g dive /var/lib/dive/runs   # recorder output (named volume in compose)
+ && install -d -o dive -g dive /var/lib/dive/runs \
+ && install -d -o dive -g dive -m 0755 /var/lib/dive/keystore /var/lib/dive/keystore/enclaves \
+      /var/lib/dive/keystore/enclaves/plant /var/lib/dive/keystore/enclaves/autopilot \
+      /var/lib/dive/keystore/enclaves/watchdog /var/lib/dive/keystore/enclaves/recorder \
+      /var/lib/dive/keystore/enclaves/operator
+# /var/lib/dive/runs: recorder output (named volume in compose). /var/lib/dive/keystore and its enclave
+# directories: the keystore volumes' mount points; an empty named volume takes the owner of the image's
+# directory it is mounted on, so user dive can write the credentials and read them back.
 
 COPY --from=build /opt/dive/bin/ /opt/dive/bin/
 COPY --from=build /opt/dive/lib/ /opt/dive/lib/
 COPY --from=build /opt/dive/share/ /opt/dive/share/
 COPY --from=build /opt/dive/etc/ /etc/dive/
+# bash + openssl only: copied from the context, nothing to build.
+COPY tools/dive-keystore /opt/dive/bin/dive-keystore
 
 ENV PATH=/opt/dive/bin:/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin \
     LD_LIBRARY_PATH=/opt/dive/lib \

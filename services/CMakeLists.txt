@@ -1,5 +1,5 @@
 add_subdirectory(dive-sim)
-foreach(svc dive-plant dive-autopilot dive-watchdog divectl dive-record dive-soak)
+foreach(svc dive-plant dive-autopilot dive-watchdog divectl dive-record dive-soak dive-health)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${svc}/CMakeLists.txt)
     add_subdirectory(${svc})
   endif()

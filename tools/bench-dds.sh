@@ -35,28 +35,13 @@ command -v ddsperf >/dev/null || { echo "bench-dds: ddsperf not found (package c
 
 export CYCLONEDDS_URI="file://$root/config/cyclonedds.xml" DIVE_DDS_AUTODETERMINE=false DIVE_DDS_INTERFACE=lo
 export DIVE_CONFIG="$root/config" DIVE_LOG_LEVEL=info
-# Four domain ids nobody else holds: the same flock directory as tools/dds_domain.py (tests, soaks).
-lock_dir="${DIVE_DOMAIN_LOCK_DIR:-/tmp/dive-dds-domains}"
-mkdir -p "$lock_dir"
-domains=()
-fd=20
-for ((id = ${BENCH_DOMAIN:-1}; id <= 230 && ${#domains[@]} < 4; id++)); do
-  eval "exec $fd>\"$lock_dir/$id.lock\""
-  if flock -n "$fd"; then domains+=("$id"); fd=$((fd + 1)); else eval "exec $fd>&-"; fi
-done
-((${#domains[@]} == 4)) || { echo "bench-dds: no 4 free DDS domain ids in $lock_dir" >&2; exit 2; }
+# Four domain ids nobody else holds: the same flock directory as tools/dive/domain.py (tests, soaks).
+source "$root/tools/dive/bench.sh"
+claim_domains 4 || { echo "bench-dds: no 4 free DDS domain ids in ${DIVE_DOMAIN_LOCK_DIR:-/tmp/dive-dds-domains}" >&2; exit 2; }
+domains=("${DIVE_CLAIMED_DOMAINS[@]}")
 d_latency=${domains[0]} d_perf=${domains[1]} d_perf_rate=${domains[2]} d_lockstep=${domains[3]}
 
-tmp="$(mktemp -d)"
-pids=()
-cleanup() {
-  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; done
-  for p in "${pids[@]}"; do wait "$p" 2>/dev/null || true; done
-  rm -rf "$tmp"
-}
-trap cleanup EXIT
-# stop PID: SIGTERM (the services exit cleanly on it), then wait for the exit.
-stop() { kill -TERM "$1" 2>/dev/null || true; wait "$1" 2>/dev/null || true; }
+bench_processes  # $tmp, $pids: cleaned up on exit (tools/dive/bench.sh)
 
 echo "== machine: $(nproc) vCPU $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(. /etc/os-release && echo "$PRETTY_NAME"), load $(cut -d' ' -f1-3 /proc/loadavg)"
 echo "== domains: latency $d_latency, ddsperf $d_perf / $d_perf_rate, lockstep $d_lockstep (loopback)"

@@ -6,20 +6,23 @@ with the plant in real time at 50 Hz (20 ms period, time multiplier 1). Prints m
 Usage: tools/bench-failover.py [--kills 20] [--bin-dir build/default/services] [--config config]"""
 import argparse
 import os
-import re
 import signal
 import statistics
 import sys
 import time
 
-sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests", "failover"))
-from harness import Vehicle  # noqa: E402
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from dive.harness import Vehicle  # noqa: E402
 
 
-def source_changes(log_path):
-    pat = re.compile(r"command source '(\w*)' -> '(\w+)' at step \d+ \(wall (\d+) ns\)")
-    with open(log_path) as f:
-        return [(m.group(1), m.group(2), int(m.group(3))) for m in map(pat.search, f) if m]
+def backup_took_over_ns(status, kill_ns):
+    """Wall time (ns) at which the plant applied its first 'backup' command after kill_ns, from the
+    plant's own PlantStatus (dive/plant_status: command source, and the stamp of its last change,
+    published at once on every change). None if the plant is not on the backup since the kill."""
+    ps = status.get("plant_status")
+    if not ps or ps["command_source"] != "backup" or ps["source_changed_ns"] < kill_ns:
+        return None
+    return ps["source_changed_ns"]
 
 
 def main():
@@ -39,11 +42,14 @@ def main():
             v.signal("dive-autopilot", signal.SIGKILL)
             v.procs["dive-autopilot"].wait(timeout=10)
             v.wait_mode("BACKUP", 10)
-            ev = v.status()["watchdog"]
+            st = v.status()
+            ev = st["watchdog"]
             det = (ev["since_ns"] - kill_ns) * 1e-9
             # The plant may already follow the standby writer (ownership) before the BACKUP event.
-            after = [t for (old, new, t) in source_changes(v.logs["dive-plant"]) if new == "backup" and t >= kill_ns]
-            take = (after[0] - ev["since_ns"]) * 1e-9 if after else float("nan")
+            changed_ns = backup_took_over_ns(st, kill_ns)
+            if changed_ns is None:
+                print(f"kill {k + 1:2d}: the plant status does not show a take-over by 'backup': {st.get('plant_status')}")
+            take = (changed_ns - ev["since_ns"]) * 1e-9 if changed_ns is not None else float("nan")
             detection.append(det)
             takeover.append(take)
             print(f"kill {k + 1:2d}: detection {det * 1e3:7.1f} ms, backup commanding {take * 1e3:+7.1f} ms after it",

@@ -7,8 +7,11 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   cyclonedds-dev cyclonedds-tools libcycloneddsidl0
   libeigen3-dev libspdlog-dev libfmt-dev libcli11-dev libyaml-cpp-dev nlohmann-json3-dev
+  libssl-dev openssl
   libgtest-dev libgmock-dev googletest libbenchmark-dev
-  python3 python3-matplotlib python3-numpy python3-yaml
+  python3 python3-matplotlib python3-numpy python3-yaml python3-pytest
+  python3-venv  # the foreign-client tests make their own venvs (Debian's python3 needs it for -m venv)
+  python3-dev  # Python.h: tests/security/foreign_client_test.py builds cyclonedds-python 0.10.2 from its sdist
   debootstrap iproute2 procps
 )
 

@@ -1,5 +1,6 @@
 #include "config/config_loader.hpp"
 
+#include "model/units.hpp"
 
 namespace dive::config {
 namespace {
@@ -62,9 +63,12 @@ void read_autopilot(ParamReader r, control::L1Params& a, double& uncertainty_au)
   r.number("lyapunov_q", a.lyapunov_q, 1e-9, 1e9, "1");
   r.number("filter_gain_kf", a.filter_gain_kf, 1e-6, 1e4, "1/s");
   r.number("omega_initial", a.omega_initial, 1e-9, 1e6, "1");
-  r.number("plane_limit_deg", a.plane_limit_deg, 0.1, 90.0, "deg");
+  r.retired("plane_limit_deg", "the one plane limit is plant.yaml 'plant.plane_limit_deg'");
   r.number("max_substep_s", a.max_substep_s, 1e-6, 0.1, "s");
   r.boolean("predictor_uses_applied_input", a.predictor_uses_applied_input);
+  double origin_span_m = model::m_from_ft(a.depth_origin_span_ft);
+  r.number("depth_origin_span_m", origin_span_m, 0.0, 1000.0, "m");
+  a.depth_origin_span_ft = model::ft_from_m(origin_span_m);
   auto p = r.child("projection");
   double eps = a.omega_bounds.epsilon;
   p.number("epsilon", eps, 1e-12, 0.999999, "1");
@@ -112,6 +116,8 @@ sim::SimConfig load_sim_config(const std::string& dir) {
   read_command_generator(ap_root.child("command_generator"), cfg.command);
   read_measurement_filter(ap_root.child("measurement_filter"), cfg.measurement_filter);
   ap_root.reject_unknown();
+  // The law saturates its command where the actuator does: one plane limit, plant.yaml's.
+  cfg.autopilot.plane_limit_deg = cfg.plant.plane_limit_deg;
   validate(cfg);
   return cfg;
 }

@@ -4,8 +4,9 @@
 #include "model/units.hpp"
 
 namespace dive::config {
-using model::kFtPerM;
-using model::kRadPerDeg;
+using model::ft_from_m;
+using model::ftps_from_mps;
+using model::rad_from_deg;
 
 EnvironmentConfig load_environment(const std::string& path) {
   const YAML::Node root_node = load_yaml_file(path, false);
@@ -37,10 +38,10 @@ EnvironmentConfig load_environment(const std::string& path) {
   s.integer("dropout_max_samples", max_samples, 1, 1000);
   s.unsigned_integer("seed", env.sensor.seed);
   s.reject_unknown();
-  env.sensor.depth_noise_std_ft = depth_m * kFtPerM;
-  env.sensor.pitch_noise_std_rad = pitch_deg * kRadPerDeg;
-  env.sensor.heave_noise_std_ftps = heave_mps * kFtPerM;
-  env.sensor.pitch_rate_noise_std_radps = rate_degps * kRadPerDeg;
+  env.sensor.depth_noise_std_ft = ft_from_m(depth_m);
+  env.sensor.pitch_noise_std_rad = rad_from_deg(pitch_deg);
+  env.sensor.heave_noise_std_ftps = ftps_from_mps(heave_mps);
+  env.sensor.pitch_rate_noise_std_radps = rad_from_deg(rate_degps);
   env.sensor.dropout_max_samples = static_cast<std::uint32_t>(max_samples);
   root.reject_unknown();
   if (auto e = env.sensor.validate(); !e.empty()) throw ConfigError(path + ": sensor: " + e);

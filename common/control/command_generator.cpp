@@ -33,6 +33,15 @@ double CommandGenerator::step(double target, double dt_s) {
   const Eigen::Vector4d k3 = f(state_ + 0.5 * dt_s * k2);
   const Eigen::Vector4d k4 = f(state_ + dt_s * k3);
   state_ += dt_s / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+  if (max_rate_per_s_ > 0.0 && std::abs(state_(1)) > max_rate_per_s_) {
+    // Cruise at the limit: clamp the rate and drop the acceleration and jerk that push it further out.
+    // Deceleration starts by itself once c0 (h* - hr) < c1 |hr'|, i.e. 4 zeta / w * limit before the
+    // target for zeta = 1: the free response from there reaches h* without overshoot (unit test).
+    const double sign = state_(1) > 0.0 ? 1.0 : -1.0;
+    state_(1) = sign * max_rate_per_s_;
+    if (state_(2) * sign > 0.0) state_(2) = 0.0;
+    if (state_(3) * sign > 0.0) state_(3) = 0.0;
+  }
   return state_(0);
 }
 

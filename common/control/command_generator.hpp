@@ -1,6 +1,11 @@
 #pragma once
 // Fourth-order depth command generator, paper eq (33):
 // (s^2 + 2 zeta1 w1 s + w1^2)(s^2 + 2 zeta2 w2 s + w2^2) hr = w1^2 w2^2 h*, zero initial conditions.
+// Optional rate limit (DepthReference.max_depth_rate_mps): the filter's peak rate grows with the step
+// (0.224 w h* for zeta = 1: 3.4 m/s for a 150 m step at w = 0.1), while the vehicle holds pitch near zero
+// and can only heave at a fraction of a metre per second. With a limit the reference cruises at it and
+// then decelerates along the filter's own free response; steps whose rate stays below the limit are
+// unchanged (the paper's figures), and 0 means no limit.
 #include <Eigen/Dense>
 #include <string>
 
@@ -21,10 +26,15 @@ class CommandGenerator {
   [[nodiscard]] double reference_rate() const { return state_(1); }
   // Restarts at `depth` moving at `rate` (bumpless start from the vehicle's current motion).
   void reset(double depth, double rate = 0.0);
+  // Largest |hr'| in the reference's units per second; 0 = no limit. Non-finite or negative: no limit
+  // is not a safe reading, so callers validate first (the autopilot's reference gate does).
+  void set_max_rate(double max_rate_per_s) { max_rate_per_s_ = max_rate_per_s; }
+  [[nodiscard]] double max_rate() const { return max_rate_per_s_; }
 
  private:
   Eigen::Matrix4d a_;  // companion form of the 4th-order filter, state (hr, hr', hr'', hr''')
   double gain_;
+  double max_rate_per_s_ = 0.0;
   Eigen::Vector4d state_ = Eigen::Vector4d::Zero();
 };
 

@@ -62,19 +62,35 @@ L1Autopilot::L1Autopilot(const L1Params& p, const Eigen::Matrix2d& nominal_input
 }
 
 void L1Autopilot::reset(const Vector4& state) {
-  z_.x_hat = state;
+  origin_ft_ = params_.depth_origin_span_ft > 0.0 && std::isfinite(state(0)) ? state(0) : 0.0;
+  z_.x_hat = state - Vector4(origin_ft_, 0.0, 0.0, 0.0);
   z_.omega = Vector2::Constant(params_.omega_initial);
   z_.mu.setZero();
   z_.sigma.setZero();
   z_.uc.setZero();
   status_ = L1Status{};
-  fill_status(state);
+  fill_status(z_.x_hat);
 }
 
 void L1Autopilot::set_command(const Vector2& command_deg) {
   z_.uc = command_deg;
   status_.command_deg = saturate(command_deg);
   status_.command_unsaturated_deg = command_deg;
+}
+
+void L1Autopilot::move_depth_origin(double origin_ft, const Vector4& state) {
+  const double delta_ft = origin_ft - origin_ft_;
+  if (!(params_.depth_origin_span_ft > 0.0) || !std::isfinite(delta_ft) || !state.allFinite() || delta_ft == 0.0)
+    return;
+  const Vector4 x_before = state - Vector4(origin_ft_, 0.0, 0.0, 0.0);
+  const Vector4 x_after = state - Vector4(origin_ft, 0.0, 0.0, 0.0);
+  origin_ft_ = origin_ft;
+  z_.x_hat(0) -= delta_ft;
+  // eta = Omega uc + mu |x| + sigma must follow Kg y_r, which moved by -Kg (delta, 0).
+  const Vector2 eta_shift = -kg_ * Vector2(delta_ft, 0.0);
+  z_.sigma += eta_shift - z_.mu * (x_after.norm() - x_before.norm());
+  clamp_estimates(z_);
+  fill_status(x_after);
 }
 
 Vector2 L1Autopilot::saturate(const Vector2& u) const {
@@ -131,11 +147,15 @@ void L1Autopilot::clamp_estimates(LawState& z) const {
   }
 }
 
-Vector2 L1Autopilot::update(const Vector4& state, const Vector2& reference, double dt_s) {
-  if (!(dt_s > 0.0) || !std::isfinite(dt_s) || !state.allFinite() || !reference.allFinite()) {
+Vector2 L1Autopilot::update(const Vector4& state_abs, const Vector2& reference_abs, double dt_s) {
+  if (!(dt_s > 0.0) || !std::isfinite(dt_s) || !state_abs.allFinite() || !reference_abs.allFinite()) {
     status_.last_update_rejected = true;
     return status_.command_deg;
   }
+  if (params_.depth_origin_span_ft > 0.0 && std::abs(state_abs(0) - origin_ft_) > params_.depth_origin_span_ft)
+    move_depth_origin(state_abs(0), state_abs);
+  const Vector4 state = state_abs - Vector4(origin_ft_, 0.0, 0.0, 0.0);
+  const Vector2 reference = reference_abs - Vector2(origin_ft_, 0.0);
   const double x_norm = state.norm();
   const int substeps = std::max(1, static_cast<int>(std::ceil(dt_s / params_.max_substep_s - 1e-9)));
   const double h = dt_s / substeps;

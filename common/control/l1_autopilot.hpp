@@ -26,6 +26,10 @@ struct L1Params {
   double plane_limit_deg = 30.0;
   double max_substep_s = 0.001;       // the law is integrated with RK4 sub-steps no longer than this
   bool predictor_uses_applied_input = true;  // feed the predictor the saturated (applied) planes
+  // The law's depth coordinate counts from an origin that is moved to the vehicle's depth whenever the
+  // vehicle is farther than this from it (and by move_depth_origin). 0 = the paper's fixed origin at
+  // the surface. Why: see move_depth_origin. In ft, like the law's state (config: depth_origin_span_m).
+  double depth_origin_span_ft = 0.0;
 
   [[nodiscard]] std::string validate() const;
 };
@@ -60,6 +64,18 @@ class L1Autopilot {
   // Bumpless transfer: start from the plane angles another controller was applying.
   void set_command(const Vector2& command_deg);
 
+  // Moves the depth origin of the law's coordinates to origin_ft (absolute depth, ft); `state` is the
+  // current measurement (absolute). No-op when depth_origin_span_ft is 0 (the paper's fixed origin).
+  // Why: the paper flies from x(0) = 0 at the surface, and the law is not depth-invariant although the
+  // vehicle is (depth is a pure integrator in the plant): the reference model's -w^2 h and the
+  // mu_hat |x| term make the estimates carry the absolute depth, so a 10 ft step needed 9.6/1.2 deg of
+  // bow/stern from the surface, 24.6/12 deg from 50 m and saturated both planes from 150 m. Flying from an
+  // origin near the vehicle gives the paper's figures at any depth. The move is bumpless: x_hat moves
+  // with the origin and sigma_hat takes up the change of -Kg y_r and of mu_hat |x|, so neither the
+  // predictor's nor the command's derivative jumps (sigma_hat is clamped to its bounds).
+  void move_depth_origin(double origin_ft, const Vector4& state);
+  [[nodiscard]] double depth_origin_ft() const { return origin_ft_; }
+
   [[nodiscard]] const L1Status& status() const { return status_; }
   [[nodiscard]] const Eigen::Matrix4d& lyapunov_p() const { return p_; }
   [[nodiscard]] const Eigen::Matrix4d& reference_model() const { return am_; }
@@ -84,6 +100,7 @@ class L1Autopilot {
   Eigen::Matrix2d kg_;
   LawState z_{};
   L1Status status_{};
+  double origin_ft_ = 0.0;  // the law's coordinates are (h - origin, theta, h', Q)
 };
 
 // B0 in controller units from the plant's B0 in rad: heave row per degree, pitch row in deg/s^2 per deg.

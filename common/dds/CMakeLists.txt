@@ -7,6 +7,18 @@ if(NOT TARGET CycloneDDS::ddsc)
   find_package(CycloneDDS REQUIRED)
 endif()
 find_package(Threads REQUIRED)
+# libcrypto checks the DDS Security credentials before Cyclone sees them (dds/security.cpp).
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+# Cyclone's builtin security plugins (Debian ships them in libddsc0debian, outside the linker's
+# path; Cyclone dlopens them by the full path we give in the dds.sec.*.library.path properties).
+find_path(DIVE_DDS_SECURITY_PLUGIN_DIR libdds_security_auth.so
+  HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/libddsc0debian /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}
+        /usr/local/lib /usr/lib
+  DOC "Directory of libdds_security_{auth,ac,crypto}.so")
+if(NOT DIVE_DDS_SECURITY_PLUGIN_DIR)
+  message(FATAL_ERROR "Cyclone DDS Security plugins (libdds_security_auth.so) not found: install libddsc0debian "
+                      "or set -DDIVE_DDS_SECURITY_PLUGIN_DIR=DIR")
+endif()
 
 add_library(dive_dds
   entity.cpp
@@ -15,9 +27,13 @@ add_library(dive_dds
   qos.cpp
   qos_config.cpp
   reader.cpp
+  security.cpp
   shutdown.cpp
   waitset.cpp
   writer.cpp
 )
 target_include_directories(dive_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(dive_dds PUBLIC CycloneDDS::ddsc dive_idl PRIVATE yaml-cpp Threads::Threads)
+# qos_config.cpp reads qos.yaml with dive_config's ParamReader (one validating reader for every file).
+target_link_libraries(dive_dds PUBLIC CycloneDDS::ddsc dive_idl PRIVATE dive_config yaml-cpp Threads::Threads OpenSSL::Crypto
+                      spdlog::spdlog)
+target_compile_definitions(dive_dds PRIVATE DIVE_DDS_SECURITY_PLUGIN_DIR="${DIVE_DDS_SECURITY_PLUGIN_DIR}")

@@ -57,6 +57,13 @@ struct TopicTraits<dive_OperatorRequest> {
   static constexpr const char* qos_profile = "operator_request";
 };
 
+template <>
+struct TopicTraits<dive_PlantStatus> {
+  static const dds_topic_descriptor_t& descriptor() noexcept { return dive_PlantStatus_desc; }
+  static constexpr const char* topic_name = "dive/plant_status";
+  static constexpr const char* qos_profile = "plant_status";
+};
+
 // The standard QoS profile of T's topic (e.g. "state" for dive_VehicleState).
 template <FlatSample T>
 const QosProfile& profile_for(const QosProfiles& profiles) {

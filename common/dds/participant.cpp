@@ -1,21 +1,91 @@
 #include "dds/participant.hpp"
 
-#include "dds/error.hpp"
+#include <spdlog/spdlog.h>
 
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <stop_token>
 #include <string>
+#include <thread>
+
+#include "dds/error.hpp"
 
 namespace dive::dds {
 
 namespace {
-dds_entity_t create_participant(dds_domainid_t domain_id) {
-  const dds_entity_t rc = dds_create_participant(domain_id, nullptr, nullptr);
-  const std::string domain =
-      domain_id == DDS_DOMAIN_DEFAULT ? std::string("default domain") : "domain " + std::to_string(domain_id);
-  return check(rc, "dds_create_participant", domain);
+// How often an insecure participant repeats its warning: often enough that a long log of an
+// unsecured run cannot be read without seeing it, rare enough not to drown the service's lines.
+constexpr std::chrono::seconds kInsecureReminder{60};
+
+std::string domain_name(dds_domainid_t domain_id) {
+  return domain_id == DDS_DOMAIN_DEFAULT ? std::string("default domain") : "domain " + std::to_string(domain_id);
+}
+
+void warn_insecure(dds_domainid_t domain_id) {
+  spdlog::warn("INSECURE: DDS Security is OFF on {} (--insecure / DIVE_INSECURE / security.insecure): any process "
+               "on the network can read every topic and command the vehicle",
+               domain_name(domain_id));
+}
+
+// Cyclone reports why a secure participant failed (a plugin refused a file) only in its log; while
+// the participant is created, error and warning lines are collected here and put in the exception.
+struct LogCapture {
+  std::mutex mutex;
+  std::string text;
+  static void sink(void* self, const dds_log_data_t* d) {
+    auto* c = static_cast<LogCapture*>(self);
+    if ((d->priority & (DDS_LC_FATAL | DDS_LC_ERROR | DDS_LC_WARNING)) == 0) return;
+    std::string line(d->message, d->size);  // the sink gets the text without Cyclone's line header
+    while (!line.empty() && (line.back() == '\n' || line.back() == ' ')) line.pop_back();
+    const std::lock_guard lock(c->mutex);
+    if (!c->text.empty()) c->text += "; ";
+    c->text += line;
+  }
+};
+
+dds_entity_t create_insecure(dds_domainid_t domain_id) {
+  warn_insecure(domain_id);
+  return check(dds_create_participant(domain_id, nullptr, nullptr), "dds_create_participant", domain_name(domain_id));
+}
+
+dds_entity_t create_secure(dds_domainid_t domain_id, const SecurityOptions& security) {
+  validate_enclave(security);
+  std::unique_ptr<dds_qos_t, decltype(&dds_delete_qos)> qos(dds_create_qos(), &dds_delete_qos);
+  if (!qos) throw SecurityError("dds_create_qos: out of memory");
+  set_security_properties(qos.get(), security);
+  LogCapture capture;
+  dds_set_log_sink(&LogCapture::sink, &capture);
+  const dds_entity_t rc = dds_create_participant(domain_id, qos.get(), nullptr);
+  dds_set_log_sink(nullptr, nullptr);  // back to Cyclone's default sink
+  if (rc < 0)
+    throw SecurityError("dds_create_participant(" + domain_name(domain_id) + ", enclave " +
+                        enclave_dir(security).string() + "): " + dds_strretcode(rc) + " (" + std::to_string(rc) +
+                        "): " + (capture.text.empty() ? "Cyclone logged no reason" : capture.text));
+  spdlog::info("DDS Security on: {} as enclave {}", domain_name(domain_id), enclave_dir(security).string());
+  return rc;
 }
 }  // namespace
 
-Participant::Participant(dds_domainid_t domain_id) : Entity(create_participant(domain_id)) {}
+struct Participant::InsecureReminder {
+  std::mutex mutex;
+  std::condition_variable_any wake;
+  std::jthread thread;
+  explicit InsecureReminder(dds_domainid_t domain_id)
+      : thread([this, domain_id](const std::stop_token& stop) {
+          std::unique_lock lock(mutex);
+          while (!wake.wait_for(lock, stop, kInsecureReminder, [] { return false; }) && !stop.stop_requested())
+            warn_insecure(domain_id);
+        }) {}
+};
+
+Participant::Participant(dds_domainid_t domain_id, const SecurityOptions& security)
+    : Entity(security.insecure ? create_insecure(domain_id) : create_secure(domain_id, security)),
+      reminder_(security.insecure ? std::make_unique<InsecureReminder>(domain_id) : nullptr) {}
+
+Participant::Participant(Participant&&) noexcept = default;
+Participant& Participant::operator=(Participant&&) noexcept = default;
+Participant::~Participant() = default;
 
 dds_domainid_t Participant::domain_id() const {
   dds_domainid_t id = 0;

@@ -16,7 +16,10 @@
 //       base: command                # start from another profile, then override
 //       strength: 10
 //
-// Every key is optional (defaults: QosProfile's); unknown keys and bad values are errors.
+// Every key is optional (defaults: QosProfile's); unknown keys and bad values are errors. The file is
+// read through the same validating reader as every other config file (config/param_reader.hpp), so
+// an error reads "<file>: profiles.<name>.<key>: <why> (allowed: ...) [line N]" and is a
+// config::ConfigError: every program exits 2 on it.
 #pragma once
 
 #include "dds/qos.hpp"
@@ -26,14 +29,14 @@
 
 namespace dive::dds {
 
-// Loads and validates every profile. Throws std::runtime_error naming the file, the key path
-// (e.g. "profiles.command.deadline_s") and the allowed values or range.
+// Loads and validates every profile. Throws config::ConfigError (a std::runtime_error) naming the
+// file, the key path (e.g. "profiles.command.deadline_s") and the allowed values or range.
 QosProfiles load_qos_profiles(const std::string& path);
 
 // Same, from YAML text; `origin` names the source in error messages.
 QosProfiles parse_qos_profiles(std::string_view yaml_text, std::string_view origin = "<string>");
 
-// The profile called `name`; throws std::runtime_error listing the known names if absent.
+// The profile called `name`; throws config::ConfigError listing the known names if absent.
 const QosProfile& find_profile(const QosProfiles& profiles, const std::string& name);
 
 }  // namespace dive::dds

@@ -44,6 +44,14 @@ ReaderBase::ReaderBase(const Participant& participant, dds_entity_t topic, std::
 
 std::size_t ReaderBase::fetch(bool take, void** samples, std::vector<SampleInfo>& infos,
                               std::size_t max) const {
+  const dds_return_t n = try_fetch(take, samples, infos, max);
+  check(n, take ? "dds_take" : "dds_read", topic_name_);
+  return static_cast<std::size_t>(n);
+}
+
+dds_return_t ReaderBase::try_fetch(bool take, void** samples, std::vector<SampleInfo>& infos,
+                                   std::size_t max) const {
+  infos.clear();
   if (max == 0) {
     return 0;
   }
@@ -54,15 +62,16 @@ std::size_t ReaderBase::fetch(bool take, void** samples, std::vector<SampleInfo>
   const auto maxs = static_cast<std::uint32_t>(max);
   const dds_return_t n = take ? dds_take(handle(), samples, raw.data(), max, maxs)
                               : dds_read(handle(), samples, raw.data(), max, maxs);
-  check(n, take ? "dds_take" : "dds_read", topic_name_);
-  infos.clear();
+  if (n < 0) {
+    return n;
+  }
   infos.reserve(static_cast<std::size_t>(n));
   for (dds_return_t i = 0; i < n; ++i) {
     const dds_sample_info_t& r = raw[static_cast<std::size_t>(i)];
     infos.push_back({r.valid_data, to_instance_state(r.instance_state), r.source_timestamp, r.instance_handle,
                      r.publication_handle});
   }
-  return static_cast<std::size_t>(n);
+  return n;
 }
 
 DeadlineMissed ReaderBase::requested_deadline_missed() const {

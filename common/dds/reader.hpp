@@ -54,6 +54,8 @@ class ReaderBase : public Entity {
              const QosProfile& profile);
   // dds_take (take = true) or dds_read into caller-owned samples; returns the count.
   std::size_t fetch(bool take, void** samples, std::vector<SampleInfo>& infos, std::size_t max) const;
+  // As fetch, but returns the dds_take/dds_read return code (count, or a negative error) instead of throwing.
+  dds_return_t try_fetch(bool take, void** samples, std::vector<SampleInfo>& infos, std::size_t max) const;
 
  private:
   std::string topic_name_;
@@ -75,6 +77,37 @@ class Reader : public ReaderBase {
   // Removes up to `max` samples and returns the valid ones.
   std::vector<T> take(std::size_t max = kBatch) const { return valid_only(fetch_samples(true, max)); }
   std::vector<T> read(std::size_t max = kBatch) const { return valid_only(fetch_samples(false, max)); }
+
+  // Like take_samples(), but a dds_take error is returned (negative; `out` is then empty) instead of
+  // thrown: for control loops that count the error and keep running. Returns the count otherwise.
+  dds_return_t try_take_samples(std::vector<Sample<T>>& out, std::size_t max = kBatch) const {
+    std::vector<T> data(max);
+    std::vector<void*> ptrs(max);
+    for (std::size_t i = 0; i < max; ++i) {
+      ptrs[i] = &data[i];
+    }
+    std::vector<SampleInfo> infos;
+    out.clear();
+    const dds_return_t n = try_fetch(true, ptrs.data(), infos, max);
+    for (dds_return_t i = 0; i < n; ++i) {
+      out.push_back(Sample<T>{data[static_cast<std::size_t>(i)], infos[static_cast<std::size_t>(i)]});
+    }
+    return n;
+  }
+
+  // take() for control loops: never throws; a failed dds_take is counted in `errors` and yields nothing,
+  // so one bad take costs one cycle, not the loop.
+  std::vector<T> take_counting(std::uint64_t& errors, std::size_t max = kBatch) const {
+    std::vector<Sample<T>> samples;
+    std::vector<T> out;
+    if (try_take_samples(samples, max) < 0) {
+      ++errors;
+      return out;
+    }
+    for (auto& s : samples)
+      if (s.info.valid_data) out.push_back(s.data);
+    return out;
+  }
 
   // Removes everything the reader holds and returns the newest valid sample, if any.
   std::optional<T> take_latest() const {

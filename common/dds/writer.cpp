@@ -2,6 +2,7 @@
 
 #include "dds/error.hpp"
 
+#include <string>
 #include <utility>
 
 namespace dive::dds {
@@ -26,11 +27,13 @@ void WriterBase::write_raw(const void* sample) const {
   check(dds_write(handle(), sample), "dds_write", topic_name_);
 }
 
-bool WriterBase::try_write_raw(const void* sample) const {
+WriteStatus WriterBase::try_write_raw(const void* sample) const noexcept {
   const dds_return_t rc = dds_write(handle(), sample);
-  if (rc == DDS_RETCODE_TIMEOUT) return false;
-  check(rc, "dds_write", topic_name_);
-  return true;
+  return WriteStatus{rc};
+}
+
+std::string WriteStatus::message(const std::string& topic, const char* call) const {
+  return std::string(call) + "(" + topic + "): " + dds_strretcode(rc) + " (" + std::to_string(rc) + ")";
 }
 
 void WriterBase::write_dispose_raw(const void* sample) const {
@@ -43,6 +46,10 @@ void WriterBase::dispose_raw(const void* sample) const {
 
 void WriterBase::unregister_raw(const void* sample) const {
   check(dds_unregister_instance(handle(), sample), "dds_unregister_instance", topic_name_);
+}
+
+WriteStatus WriterBase::try_unregister_raw(const void* sample) const noexcept {
+  return WriteStatus{dds_unregister_instance(handle(), sample)};
 }
 
 Matched WriterBase::publication_matched() const {

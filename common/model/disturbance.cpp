@@ -1,5 +1,6 @@
 #include "model/disturbance.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -26,14 +27,23 @@ FilteredNoise::FilteredNoise(double output_std, double pole_radps, double sample
 }
 
 double FilteredNoise::advance(double dt_s) {
-  const double a = std::exp(-pole_radps_ * dt_s);
-  output_ = a * output_ + (1.0 - a) / pole_radps_ * held_input_;
-  time_in_sample_s_ += dt_s;
-  // Small tolerance so that a step that divides the sample time lands on the boundary.
-  if (time_in_sample_s_ >= sample_time_s_ - 1e-12) {
-    time_in_sample_s_ -= sample_time_s_;
-    if (time_in_sample_s_ < 0.0) time_in_sample_s_ = 0.0;
-    held_input_ = input_std_ * normal_(rng_);
+  // The step may span several hold periods (a 20 ms plant step over a 10 ms hold) or end inside one:
+  // integrate exactly piece by piece, drawing a new sample at every hold boundary crossed, so the
+  // output's statistics do not depend on the caller's step. (Drawing at most one sample per call held
+  // each sample for the whole step and made the sea sqrt(dt/hold) too strong: 1.41x at 20 ms.)
+  double left_s = dt_s;
+  while (left_s > 0.0) {
+    const double piece_s = std::min(left_s, sample_time_s_ - time_in_sample_s_);
+    const double a = std::exp(-pole_radps_ * piece_s);
+    output_ = a * output_ + (1.0 - a) / pole_radps_ * held_input_;
+    time_in_sample_s_ += piece_s;
+    left_s -= piece_s;
+    // Small tolerance so that float round-off at a boundary does not leave a sliver of a sample.
+    if (time_in_sample_s_ >= sample_time_s_ - 1e-12) {
+      time_in_sample_s_ = 0.0;
+      held_input_ = input_std_ * normal_(rng_);
+      if (left_s < 1e-12) left_s = 0.0;
+    }
   }
   return output_;
 }

@@ -1,8 +1,8 @@
 #pragma once
 // Random sea disturbance Zd(t), Md(t): band-limited white noise (a Gaussian sample held for
 // `noise_sample_time_s`, as Simulink's block does) through 1/(s + pole), integrated exactly.
-// Deterministic for a given seed, independent of the caller's step as long as the step divides
-// the noise sample time.
+// Deterministic for a given seed; its statistics do not depend on the caller's step (a step
+// spanning several hold periods draws one sample per period crossed).
 #include <cstdint>
 #include <random>
 #include <string>

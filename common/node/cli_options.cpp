@@ -1,10 +1,37 @@
 #include "node/cli_options.hpp"
 
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
+
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "config/param_reader.hpp"
+#include "node/install_paths.hpp"
+#include "node/service_config.hpp"
+#include "node/version.hpp"
 
 namespace dive::node {
 
+namespace {
+// Read by Cyclone DDS itself (CYCLONEDDS_URI) or by the shipped config/cyclonedds.xml, so no option shows them.
+constexpr const char* kDdsEnvironmentFooter =
+    "Environment read by Cyclone DDS:\n"
+    "  CYCLONEDDS_URI          Cyclone XML configuration, e.g. file://<config>/cyclonedds.xml\n"
+    "  DIVE_DDS_INTERFACE      network interface (in config/cyclonedds.xml)\n"
+    "  DIVE_DDS_AUTODETERMINE  true|false: let Cyclone pick the interface (in config/cyclonedds.xml)\n"
+    "  CYCLONEDDS_VERBOSITY    Cyclone's log verbosity (in config/cyclonedds.xml)\n"
+    "Config directory: --config > DIVE_CONFIG > <exe dir>/../share/dive/config > the build's source config/ > "
+    "./config";
+}  // namespace
+
 void add_common_options(CLI::App& app, CommonOptions& o) {
+  // Subcommands created after this inherit both: global options are accepted after the subcommand too.
+  app.fallthrough();
+  app.footer(kDdsEnvironmentFooter);
+  add_version_flag(app);
+  o.config_dir = default_config_dir();
   app.add_option("--domain", o.domain, "DDS domain id")->envname("DIVE_DOMAIN")->check(CLI::Range(0, 232))
       ->capture_default_str();
   app.add_option("--vehicle", o.vehicle_id, "Vehicle id (DDS key)")->envname("DIVE_VEHICLE_ID")->capture_default_str();
@@ -13,8 +40,75 @@ void add_common_options(CLI::App& app, CommonOptions& o) {
       ->envname("DIVE_LOG_LEVEL")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
       ->capture_default_str();
+  app.add_option("--heartbeat-file", o.heartbeat_file,
+                 "Rewrite this file while the service loop works (for healthchecks: dive-health FILE)")
+      ->envname("DIVE_HEARTBEAT_FILE");
+  // 10 ms floor: each beat is a write + rename; 60 s ceiling: a checker's max age must exceed it.
+  app.add_option("--heartbeat-interval-ms", o.heartbeat_interval_ms, "Minimum time between heartbeat rewrites")
+      ->envname("DIVE_HEARTBEAT_INTERVAL_MS")
+      ->check(CLI::Range(10, 60000))
+      ->capture_default_str();
+  app.add_option("--keystore", o.keystore, "DDS Security keystore directory (tools/dive-keystore init DIR)")
+      ->envname("DIVE_KEYSTORE");
+  app.add_option("--enclave", o.enclave, "Identity in the keystore (default: the program's own, e.g. plant)")
+      ->envname("DIVE_ENCLAVE");
+  // A function flag so that "not given" stays distinguishable from DIVE_INSECURE=0 (file decides).
+  app.add_flag_function("--insecure", [&o](std::int64_t n) { o.insecure = n > 0; },
+                        "Run WITHOUT DDS Security: anyone on the network can command the vehicle")
+      ->envname("DIVE_INSECURE");
 }
 
-void apply_logging(const CommonOptions& o) { spdlog::set_level(spdlog::level::from_str(o.log_level)); }
+// Logs go to stderr: stdout is the programs' data (divectl --json, a bench's JSON line), and a warning
+// there (the insecure reminder) broke every script reading divectl status --json.
+void apply_logging(const CommonOptions& o) {
+  spdlog::set_default_logger(
+      std::make_shared<spdlog::logger>("dive", std::make_shared<spdlog::sinks::stderr_color_sink_mt>()));
+  spdlog::set_level(spdlog::level::from_str(o.log_level));
+}
+
+Heartbeat make_heartbeat(const CommonOptions& o) {
+  if (!o.heartbeat_file.empty())
+    spdlog::info("heartbeat: {} at most every {} ms", o.heartbeat_file, o.heartbeat_interval_ms);
+  return Heartbeat(o.heartbeat_file, std::chrono::milliseconds(o.heartbeat_interval_ms));
+}
+
+dds::SecurityOptions security_options(const CommonOptions& o, const std::string& default_enclave) {
+  const bool from_file = !o.keystore || !o.insecure;
+  const SecurityParams file = from_file ? load_security_params(o.config_dir) : SecurityParams{};
+  dds::SecurityOptions s;
+  // A keystore given on the command line or in the environment outranks the file's insecure: true.
+  s.insecure = o.insecure ? *o.insecure : (!o.keystore && file.insecure);
+  const std::string keystore = o.keystore.value_or(file.keystore);
+  s.enclave = o.enclave.empty() ? default_enclave : o.enclave;
+  if (s.insecure) return s;
+  if (keystore.empty())
+    throw dds::SecurityError(
+        "no DDS Security keystore: give --keystore DIR / DIVE_KEYSTORE (tools/dive-keystore init DIR makes one) or "
+        "--insecure to run unsecured");
+  s.keystore_dir = std::filesystem::absolute(keystore).lexically_normal().string();
+  dds::validate_enclave(s);
+  return s;
+}
+
+dds::Participant make_participant(const CommonOptions& o) {
+  return dds::Participant(o.domain, security_options(o, o.enclave));
+}
+
+dds::Participant make_participant(const CommonOptions& o, const std::string& default_enclave) {
+  return dds::Participant(o.domain, security_options(o, default_enclave));
+}
+
+int check_security(CommonOptions& o, const std::string& default_enclave, const std::string& program) {
+  try {
+    const auto s = security_options(o, default_enclave);
+    o.insecure = s.insecure;
+    o.keystore = s.keystore_dir;
+    o.enclave = s.enclave;
+    return 0;
+  } catch (const config::ConfigError& e) {  // dds::SecurityError, or a bad services.yaml 'security' key
+    std::cerr << program << ": " << e.what() << '\n';
+  }
+  return kExitBadCredentials;
+}
 
 }  // namespace dive::node

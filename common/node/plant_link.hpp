@@ -6,11 +6,13 @@
 #include "dds/reader.hpp"
 #include "dds/writer.hpp"
 
+#include <utility>
+
 namespace dive::node {
 
 struct PlantLink {
-  PlantLink(dds_domainid_t domain, const dds::QosProfiles& qos)
-      : participant(domain),
+  PlantLink(dds::Participant p, const dds::QosProfiles& qos)
+      : participant(std::move(p)),
         state_topic(dds::make_topic<dive_VehicleState>(participant, qos)),
         command_topic(dds::make_topic<dive_HydroplaneCommand>(participant, qos)),
         state_writer(participant, state_topic, dds::profile_for<dive_VehicleState>(qos)),

@@ -1,8 +1,129 @@
 #include "node/service_config.hpp"
 
+#include <cmath>
+#include <sstream>
+
+#include "config/config_loader.hpp"
 #include "config/param_reader.hpp"
+#include "config/watchdog_config.hpp"
+#include "dds/qos_config.hpp"
 
 namespace dive::node {
+namespace {
+
+using config::ConfigError;
+
+std::string num(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+// "<file>: <key>: <why> (allowed: <allowed>)", the ParamReader format, for a check across files.
+[[noreturn]] void fail(const std::string& file, const std::string& key, const std::string& why,
+                       const std::string& allowed) {
+  throw ConfigError(file + ": " + key + ": " + why + " (allowed: " + allowed + ")");
+}
+
+const dds::QosProfile& profile(const dds::QosProfiles& qos, const std::string& name, const std::string& file) {
+  if (auto it = qos.find(name); it != qos.end()) return it->second;
+  fail(file, "profiles." + name, "missing: the services need this profile", "a profile named '" + name + "'");
+}
+
+}  // namespace
+
+// Every target the autopilot accepts must be flyable without the watchdog calling it an operating-limit
+// violation: the accepted range lies inside the watchdog's depth limits by target_margin_m (room for the
+// overshoot of a manoeuvre to the edge), and the rate the autopilot may ask for is below the watchdog's.
+void check_inside_watchdog_limits(const AutopilotServiceParams& a, const supervision::SupervisorParams& w,
+                                  const std::string& file) {
+  const std::string margin = "watchdog.yaml operating_limits.target_margin_m (" + num(w.target_margin_m) + " m)";
+  if (a.min_depth_m - w.target_margin_m < w.min_depth_m)
+    fail(file, "autopilot.min_depth_m", num(a.min_depth_m) + " m is too shallow",
+         ">= watchdog.yaml operating_limits.min_depth_m (" + num(w.min_depth_m) + " m) plus " + margin);
+  if (a.max_depth_m + w.target_margin_m > w.max_depth_m)
+    fail(file, "autopilot.max_depth_m", num(a.max_depth_m) + " m is too deep",
+         "<= watchdog.yaml operating_limits.max_depth_m (" + num(w.max_depth_m) + " m) minus " + margin);
+  if (!(a.max_depth_rate_mps < w.max_depth_rate_mps))
+    fail(file, "autopilot.max_depth_rate_mps", num(a.max_depth_rate_mps) + " m/s is not below the watchdog's limit",
+         "< watchdog.yaml operating_limits.max_depth_rate_mps (" + num(w.max_depth_rate_mps) + " m/s)");
+}
+
+void check_command_strengths(const dds::QosProfiles& qos, const std::string& dir) {
+  const std::string file = dir + "/qos.yaml";
+  const auto& backup = profile(qos, "command_backup", file);
+  const auto& autopilot = profile(qos, "command", file);
+  const auto& override_ = profile(qos, "command_override", file);
+  for (const auto& [name, p] : {std::pair{"command_backup", &backup}, {"command", &autopilot}, {"command_override", &override_}})
+    if (p->ownership != dds::Ownership::Exclusive)
+      fail(file, std::string("profiles.") + name + ".ownership", "the command writers arbitrate by strength",
+           "exclusive");
+  if (!(backup.ownership_strength < autopilot.ownership_strength))
+    fail(file, "profiles.command_backup.strength",
+         std::to_string(backup.ownership_strength) + " does not leave the planes to the autopilot",
+         "< profiles.command.strength (" + std::to_string(autopilot.ownership_strength) + ")");
+  if (!(autopilot.ownership_strength < override_.ownership_strength))
+    fail(file, "profiles.command_override.strength",
+         std::to_string(override_.ownership_strength) + " cannot take the planes from a live autopilot",
+         "> profiles.command.strength (" + std::to_string(autopilot.ownership_strength) + ")");
+}
+
+void check_plant_step(const PlantServiceParams& plant, const model::DisturbanceParams& d, const std::string& dir) {
+  const double step_s = 1.0 / plant.rate_hz;
+  const double ratio = step_s / d.noise_sample_time_s;  // > 1: several holds per step; < 1: several steps per hold
+  const double whole = ratio >= 1.0 ? ratio : 1.0 / ratio;
+  constexpr double kRelativeTolerance = 1e-6;  // decimal rates and hold times are not exact in binary
+  if (std::abs(whole - std::round(whole)) > kRelativeTolerance * whole)
+    fail(dir + "/services.yaml", "plant.rate_hz",
+         num(plant.rate_hz) + " Hz steps the plant every " + num(step_s) +
+             " s, not a whole multiple or fraction of the noise hold time",
+         "a rate whose step is n or 1/n times plant.yaml disturbance.noise_sample_time_s (" +
+             num(d.noise_sample_time_s) + " s), e.g. " + num(1.0 / d.noise_sample_time_s) + " or " +
+             num(0.5 / d.noise_sample_time_s) + " Hz");
+}
+
+void check_watchdog_deadlines(const supervision::SupervisorParams& w, const dds::QosProfiles& qos,
+                              const std::string& dir) {
+  const std::string qos_file = dir + "/qos.yaml", wd_file = dir + "/watchdog.yaml";
+  for (const auto& [topic, key, deadline_s] :
+       {std::tuple{"autopilot_status", "detectors.status_deadline_s", w.status_deadline_s},
+        {"state", "detectors.state_timeout_s", w.state_timeout_s}}) {
+    const double qos_deadline_s = profile(qos, topic, qos_file).deadline_s;
+    if (!(qos_deadline_s > 0.0))
+      fail(qos_file, std::string("profiles.") + topic + ".deadline_s",
+           "0 (infinite): the watchdog judges this topic's writer by its deadline (watchdog.yaml " + std::string(key) + ")",
+           "a finite deadline in (0, " + num(deadline_s) + "] s");
+    if (deadline_s < qos_deadline_s)
+      fail(wd_file, key,
+           num(deadline_s) + " s is shorter than the " + topic + " topic's QoS deadline: a healthy writer may be that late",
+           ">= qos.yaml profiles." + std::string(topic) + ".deadline_s (" + num(qos_deadline_s) + " s)");
+  }
+}
+
+void check_safe_planes(const PlantServiceParams& plant, double plane_limit_deg, const std::string& dir) {
+  for (const auto& [key, angle_deg] : {std::pair{"plant.safe_bow_deg", plant.safe_bow_deg},
+                                       {"plant.safe_stern_deg", plant.safe_stern_deg}})
+    if (std::abs(angle_deg) > plane_limit_deg)
+      fail(dir + "/services.yaml", key, num(angle_deg) + " deg is beyond the planes' travel",
+           "[-" + num(plane_limit_deg) + ", " + num(plane_limit_deg) + "] deg, plant.yaml plant.plane_limit_deg");
+}
+
+namespace {
+void read_security(config::ParamReader& root, SecurityParams& s) {
+  auto sec = root.child("security");
+  sec.text("keystore", s.keystore);
+  sec.boolean("insecure", s.insecure);
+  sec.reject_unknown();
+}
+}  // namespace
+
+SecurityParams load_security_params(const std::string& dir) {
+  SecurityParams s;
+  const std::string file = dir + "/services.yaml";
+  config::ParamReader root(config::load_yaml_file(file, true), file, "");
+  read_security(root, s);
+  return s;
+}
 
 ServiceConfig load_service_config(const std::string& dir) {
   using config::ParamReader;
@@ -14,28 +135,51 @@ ServiceConfig load_service_config(const std::string& dir) {
   p.number("rate_hz", c.plant.rate_hz, 1.0, 1000.0, "Hz");
   p.number("time_multiplier", c.plant.time_multiplier, 0.01, 1000.0, "1");
   p.number("command_timeout_s", c.plant.command_timeout_s, 0.001, 60.0, "s");
-  p.number("safe_bow_deg", c.plant.safe_bow_deg, -30.0, 30.0, "deg");
-  p.number("safe_stern_deg", c.plant.safe_stern_deg, -30.0, 30.0, "deg");
+  // Range-checked against the plane limit below (check_safe_planes), not a literal here.
+  p.number("safe_bow_deg", c.plant.safe_bow_deg, -90.0, 90.0, "deg");
+  p.number("safe_stern_deg", c.plant.safe_stern_deg, -90.0, 90.0, "deg");
   p.number("lockstep_resend_s", c.plant.lockstep_resend_s, 0.001, 10.0, "s");
   p.number("initial_depth_m", c.plant.initial_depth_m, 0.0, 1000.0, "m");
+  p.number("status_period_s", c.plant.status_period_s, 0.01, 3600.0, "s");
   p.reject_unknown();
   auto a = root.child("autopilot");
-  a.number("min_depth_m", c.autopilot.min_depth_m, 0.0, 1000.0, "m");
-  a.number("max_depth_m", c.autopilot.max_depth_m, 0.0, 1000.0, "m");
+  const std::string one_depth = "the one depth range is watchdog.yaml operating_limits.[min,max]_depth_m; the autopilot "
+                                "accepts targets operating_limits.target_margin_m inside it";
+  a.retired("min_depth_m", one_depth);
+  a.retired("max_depth_m", one_depth);
+  a.number("max_depth_rate_mps", c.autopilot.max_depth_rate_mps, 0.001, 100.0, "m/s");
   a.number("max_reference_age_s", c.autopilot.max_reference_age_s, 0.001, 86400.0, "s");
   a.number("min_dt_s", c.autopilot.min_dt_s, 1e-6, 1.0, "s");
   a.number("max_dt_s", c.autopilot.max_dt_s, 1e-4, 10.0, "s");
   a.reject_unknown();
   auto cli = root.child("cli");
   cli.number("settle_band", c.cli.settle_band, 1e-4, 0.5, "1");
+  cli.number("settle_band_min_m", c.cli.settle_band_min_m, 0.0, 100.0, "m");
   cli.number("settle_hold_s", c.cli.settle_hold_s, 0.0, 3600.0, "s");
   cli.number("discovery_timeout_s", c.cli.discovery_timeout_s, 0.1, 600.0, "s");
   cli.reject_unknown();
+  read_security(root, c.security);
   root.reject_unknown();
-  if (c.autopilot.min_depth_m >= c.autopilot.max_depth_m)
-    throw config::ConfigError(file + ": 'autopilot.min_depth_m' must be below 'autopilot.max_depth_m'");
   if (c.autopilot.min_dt_s >= c.autopilot.max_dt_s)
-    throw config::ConfigError(file + ": 'autopilot.min_dt_s' must be below 'autopilot.max_dt_s'");
+    fail(file, "autopilot.min_dt_s", num(c.autopilot.min_dt_s) + " s is not below autopilot.max_dt_s",
+         "< " + num(c.autopilot.max_dt_s) + " s");
+
+  // The other files, and the checks across them (each file also validates itself as it loads).
+  const sim::SimConfig sim = config::load_sim_config(dir);
+  const config::WatchdogConfig wd = config::load_watchdog_config(dir);
+  const dds::QosProfiles qos = dds::load_qos_profiles(dir + "/qos.yaml");
+  const auto& limits = wd.supervisor;
+  c.autopilot.min_depth_m = limits.min_depth_m + limits.target_margin_m;
+  c.autopilot.max_depth_m = limits.max_depth_m - limits.target_margin_m;
+  if (!(c.autopilot.min_depth_m < c.autopilot.max_depth_m))
+    fail(dir + "/watchdog.yaml", "operating_limits.target_margin_m",
+         num(limits.target_margin_m) + " m leaves the autopilot no depth range inside the operating limits",
+         "< half of max_depth_m - min_depth_m (" + num((limits.max_depth_m - limits.min_depth_m) / 2.0) + " m)");
+  check_inside_watchdog_limits(c.autopilot, limits, file);
+  check_safe_planes(c.plant, sim.plant.plane_limit_deg, dir);
+  check_plant_step(c.plant, sim.disturbance, dir);
+  check_watchdog_deadlines(limits, qos, dir);
+  check_command_strengths(qos, dir);
   return c;
 }
 

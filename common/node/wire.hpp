@@ -1,5 +1,19 @@
 #pragma once
-// The one adapter between IDL samples (SI units) and the core's types (ft, rad / controller deg).
+// The one adapter between IDL samples (SI units) and the core's types (ft, rad / controller deg),
+// and the validation every received sample passes before a service acts on it: whoever sent it,
+// a field that is not finite, out of its physical range, an enum out of range or a string that is
+// not NUL-terminated UTF-8 makes the whole sample invalid (never partly applied).
+#include <cstdint>
+#include <map>
+#include <mutex>
+#include <numbers>
+#include <optional>
+#include <set>
+#include <string>
+#include <string_view>
+
+#include <dds/dds.h>
+#include "dds/qos.hpp"
 #include "dive.h"
 #include "model/dive_plane_model.hpp"
 #include "model/units.hpp"
@@ -14,5 +28,100 @@ void fill_vehicle_state(dive_VehicleState& out, const model::PlantState& s, cons
                         double speed_ftps);
 bool finite(const dive_HydroplaneCommand& c);
 bool finite(const dive_VehicleState& s);
+
+// Physical bounds a received sample must respect. Plane angles: the actuators' travel (the plant
+// saturates at plane_limit_deg, 30 deg in sim.yaml); a command is checked against the same limit
+// with a margin because controllers may ask beyond saturation (the plant clips, and that is
+// legitimate), but never by more than kCommandAngleMaxRad.
+struct WireLimits {
+  double plane_angle_max_rad;   // |applied angle| in VehicleState (plant.yaml plant.plane_limit_deg)
+};
+
+// Commands may exceed the applied limit (the plant saturates them) but a controller never asks for
+// more than a quarter turn: beyond that a value is garbage, not an aggressive command.
+inline constexpr double kCommandAngleMaxRad = std::numbers::pi / 2.0;
+// Largest |pitch| a state may report (a vehicle standing on its tail) and largest |rate| (a rate
+// beyond 100 m/s or 10 rad/s is not a submarine).
+inline constexpr double kPitchMaxRad = std::numbers::pi / 2.0;
+inline constexpr double kSpeedMaxMps = 100.0;
+inline constexpr double kAngularRateMaxRadps = 10.0;
+// |depth| beyond the deepest ocean (about 11 km) is not a measurement.
+inline constexpr double kDepthMaxAbsM = 11000.0;
+// sim_time_s beyond ~300 years of simulated time is garbage (and would lose dt resolution).
+inline constexpr double kSimTimeMaxS = 1e10;
+
+// True when `chars` (a fixed-size IDL string<N> buffer) holds a NUL within its size and the text
+// before it is valid UTF-8 (no overlong forms, no surrogates, nothing above U+10FFFF).
+bool valid_utf8(std::string_view text);
+template <std::size_t N>
+bool valid_string(const char (&chars)[N]) {
+  for (std::size_t i = 0; i < N; ++i)
+    if (chars[i] == '\0') return valid_utf8(std::string_view(chars, i));
+  return false;
+}
+// `text` with every invalid UTF-8 byte replaced by '?': for printing a rejected field.
+std::string sanitized_utf8(std::string_view text);
+template <std::size_t N>
+std::string sanitized(const char (&chars)[N]) {
+  std::size_t n = 0;
+  while (n < N && chars[n] != '\0') ++n;
+  return sanitized_utf8(std::string_view(chars, n));
+}
+
+// Each returns "" for a valid sample, else the first offending field and why (for the log).
+std::string invalid_reason(const dive_VehicleState& s, const WireLimits& limits);
+std::string invalid_reason(const dive_HydroplaneCommand& c);
+std::string invalid_reason(const dive_DepthReference& r);
+std::string invalid_reason(const dive_AutopilotStatus& s);
+std::string invalid_reason(const dive_SupervisorEvent& e);
+std::string invalid_reason(const dive_OperatorRequest& r);
+std::string invalid_reason(const dive_PlantStatus& p);
+
+// The ownership strengths of the command-topic writer profiles in qos.yaml: "command" and every
+// profile named "command_*" (today 20, 10, 30). The plant obeys only writers offering one of them.
+std::set<std::int32_t> command_writer_strengths(const dds::QosProfiles& profiles);
+
+// Which command writers the plant obeys: those whose offered ownership strength (read from the
+// matched publication's QoS, cached per publication handle) is one of `allowed`. Anything else --
+// a foreign writer, a writer with no strength, one whose QoS could never be read -- is refused.
+//
+// The strength is read when the writer matches (a subscription-matched listener on `reader`), not
+// only when its first sample is judged: a short-lived writer (divectl's raw publisher, a tool that
+// writes and exits) is often gone before the plant's next step takes its samples, and a gone
+// writer's QoS can no longer be asked for. Writers matched before the gate existed are read at
+// construction. The listener runs on a Cyclone thread, hence the mutex. It takes the reader's
+// subscription-matched status: a waitset on that status no longer wakes (poll the count instead).
+class CommandWriterGate {
+ public:
+  CommandWriterGate(dds_entity_t reader, std::set<std::int32_t> allowed);
+  ~CommandWriterGate();  // removes the listener (waits for a running callback) before the state goes
+  CommandWriterGate(const CommandWriterGate&) = delete;
+  CommandWriterGate& operator=(const CommandWriterGate&) = delete;
+
+  struct Verdict {
+    bool allowed;
+    bool first_sample;                    // the first sample seen from this writer (log it once)
+    std::optional<std::int32_t> strength; // as offered; nullopt if it could not be read
+  };
+  Verdict judge(std::uint64_t publication_handle);
+  [[nodiscard]] std::uint64_t refused_writers() const;
+
+ private:
+  // Bounds the cache against a churn of short-lived writers: past this many entries, those of
+  // writers no longer matched are dropped (their samples were taken steps ago).
+  static constexpr std::size_t kMaxCachedWriters = 1024;
+  static void on_subscription_matched(dds_entity_t reader, dds_subscription_matched_status_t status, void* self);
+  std::optional<std::int32_t> read_strength(std::uint64_t publication_handle) const;
+  void remember(std::uint64_t publication_handle);  // mutex_ held
+  void prune();                                     // mutex_ held
+
+  dds_entity_t reader_;
+  std::set<std::int32_t> allowed_;
+  mutable std::mutex mutex_;
+  std::map<std::uint64_t, std::int32_t> strengths_;  // per publication handle, once read
+  std::set<std::uint64_t> judged_;                   // handles whose first sample was judged
+  std::uint64_t refused_writers_ = 0;
+  dds_listener_t* listener_ = nullptr;
+};
 
 }  // namespace dive::node

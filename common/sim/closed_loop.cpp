@@ -1,58 +1,69 @@
 #include "sim/closed_loop.hpp"
 
+#include <algorithm>
 #include <cmath>
 
-#include "model/plane_actuator.hpp"
 #include "model/units.hpp"
+#include "model/world.hpp"
 
 namespace dive::sim {
 
 using model::kDegPerRad;
 
-control::Vector4 controller_state(const model::PlantState& s, double speed_ftps) {
-  const double depth_rate = s.heave_ftps * std::cos(s.pitch_rad) - speed_ftps * std::sin(s.pitch_rad);
-  return {s.depth_ft, s.pitch_rad * kDegPerRad, depth_rate, s.pitch_rate_radps * kDegPerRad};
-}
-
 Eigen::Matrix2d design_input_matrix(const model::DivePlaneModel& plant, double au) {
   return au * control::input_matrix_in_controller_units(plant.input_matrix_rad());
 }
 
-SimResult run_scenario(const SimConfig& cfg, const std::function<void(const SimSample&)>& observer) {
-  const model::DivePlaneModel plant(cfg.plant);
-  model::DisturbanceGenerator disturbance(cfg.disturbance);
-  control::CommandGenerator command(cfg.command);
-  control::L1Autopilot autopilot(cfg.autopilot, design_input_matrix(plant, cfg.scenario.uncertainty_au));
+control::DepthAutopilotParams depth_autopilot_params(const SimConfig& cfg, const control::SampleClockParams& clock) {
+  return {cfg.autopilot, cfg.command, cfg.measurement_filter, clock, cfg.plant.speed_ftps};
+}
+
+namespace {
+// The services' dt policy (services.yaml autopilot min_dt_s / max_dt_s), widened so that any fixed
+// batch sample time is a Step: dive-sim --dt-s may lie outside the range a DDS link is judged by.
+control::SampleClockParams batch_clock(double dt_s) {
+  control::SampleClockParams p;
+  p.min_dt_s = std::min(p.min_dt_s, 0.5 * dt_s);
+  p.max_dt_s = std::max(p.max_dt_s, 2.0 * dt_s);
+  p.reset_back_s = std::max(p.reset_back_s, 2.0 * dt_s);
+  return p;
+}
+}  // namespace
+
+SimResult run_scenario(const SimConfig& cfg, const std::function<void(const SimSample&)>& observer,
+                       const MeasurementChannel& channel) {
   const auto& sc = cfg.scenario;
+  model::World world({cfg.plant, cfg.disturbance, {}, {}, sc.initial_depth_ft});
+  control::DepthAutopilot autopilot(depth_autopilot_params(cfg, batch_clock(sc.sample_time_s)),
+                                    design_input_matrix(world.model(), sc.uncertainty_au));
+  autopilot.set_target(sc.target_depth_ft, sc.max_depth_rate_ftps);
   MetricsAccumulator metrics(sc.target_depth_ft, sc.settling_band, sc.divergence_pitch_deg);
 
-  model::PlantState state{};
-  state.depth_ft = sc.initial_depth_ft;
-  model::PlaneActuator actuator(cfg.plant.plane_limit_deg / kDegPerRad, cfg.plant.plane_rate_limit_degps / kDegPerRad);
-  autopilot.reset(controller_state(state, cfg.plant.speed_ftps));
-  command.reset(state.depth_ft);
   const long steps = std::lround(sc.duration_s / sc.sample_time_s);
   const double dt = sc.sample_time_s;
+  model::PlaneAngles command = world.applied();
   SimResult result;
   for (long k = 0; k < steps; ++k) {
     const double t = static_cast<double>(k) * dt;
-    const control::Vector4 x = controller_state(state, cfg.plant.speed_ftps);
-    const double reference_ft = command.reference();
-    const control::Vector2 u_deg = autopilot.update(x, control::Vector2(reference_ft, 0.0), dt);
-    metrics.add(t, state.depth_ft, reference_ft, x(1), u_deg(0), u_deg(1));
-    if (observer) observer(SimSample{t, state, reference_ft, u_deg, &autopilot.status()});
-    if (metrics.diverged()) {
-      result.steps = k + 1;
-      result.metrics = metrics.finish(sc.duration_s, sc.settle_hold_s);
-      return result;
+    // A sample the sensor model drops is not answered: the planes keep the last command (as the plant).
+    if (const auto measured = world.measure()) {
+      const auto out = autopilot.update({channel ? channel(*measured) : *measured, t, world.applied()});
+      command = out.command;
+      const model::PlantState& s = world.state();
+      metrics.add(t, s.depth_ft, out.reference_ft, s.pitch_rad * kDegPerRad, out.command_deg(0), out.command_deg(1));
+      if (observer) observer(SimSample{t, s, out.reference_ft, out.command_deg, out.command, &autopilot.law_status()});
+      if (metrics.diverged()) {
+        result.steps = k + 1;
+        result.metrics = metrics.finish(sc.duration_s, sc.settle_hold_s);
+        return result;
+      }
     }
-    const model::PlaneAngles planes = actuator.apply({u_deg(0) / kDegPerRad, u_deg(1) / kDegPerRad}, dt);
-    state = plant.step_rk4(state, planes, disturbance.next(dt), dt);
-    command.step(sc.target_depth_ft, dt);
+    world.step(command, dt);
   }
-  const control::Vector4 x = controller_state(state, cfg.plant.speed_ftps);
-  metrics.add(sc.duration_s, state.depth_ft, command.reference(), x(1), autopilot.status().command_deg(0),
-              autopilot.status().command_deg(1));
+  const model::PlantState& s = world.state();
+  const auto& law = autopilot.law_status();
+  metrics.add(sc.duration_s, s.depth_ft, autopilot.reference_ft(), s.pitch_rad * kDegPerRad, law.command_deg(0),
+              law.command_deg(1));
   result.steps = steps;
   result.metrics = metrics.finish(sc.duration_s, sc.settle_hold_s);
   return result;

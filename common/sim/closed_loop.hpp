@@ -1,12 +1,11 @@
 #pragma once
-// Closed-loop runner: plant + command generator + L1 autopilot stepped at a fixed sample time,
-// no DDS, no clock. Used by dive-sim, the tests and the benchmarks.
+// Closed-loop runner: the World stepped at a fixed sample time, one DepthAutopilot answering each
+// sample -- the same two objects dive-plant and dive-autopilot run over DDS. No DDS, no clock.
+// Used by dive-sim, the tests and the benchmarks.
 #include <functional>
 #include <optional>
 
-#include "control/measurement_filter.hpp"
-#include "control/command_generator.hpp"
-#include "control/l1_autopilot.hpp"
+#include "control/depth_autopilot.hpp"
 #include "model/disturbance.hpp"
 #include "model/dive_plane_model.hpp"
 #include "sim/metrics.hpp"
@@ -19,6 +18,7 @@ struct ScenarioParams {
   double uncertainty_au = 1.6;   // B0m = au * B0 (the controller's design matrix)
   double duration_s = 300.0;
   double sample_time_s = 0.001;  // plant step = control sample period
+  double max_depth_rate_ftps = 0.0;  // reference rate limit (0 = none, the paper's generator)
   double settling_band = 0.02;
   double settle_hold_s = 20.0;   // converged if inside the band for this long at the end
   double divergence_pitch_deg = 45.0;  // a run is aborted as diverged beyond this pitch
@@ -29,7 +29,7 @@ struct SimConfig {
   model::DisturbanceParams disturbance;
   control::L1Params autopilot;
   control::CommandGeneratorParams command;
-  control::MeasurementFilterParams measurement_filter;  // dive-autopilot only (the batch runs are noise-free)
+  control::MeasurementFilterParams measurement_filter;  // 0 = off (the default; the paper's runs are noise-free)
   ScenarioParams scenario;
 };
 
@@ -38,6 +38,7 @@ struct SimSample {
   model::PlantState state;
   double reference_ft;
   control::Vector2 command_deg;
+  model::PlaneAngles command;  // the same in rad, as the planes take it
   const control::L1Status* status;
 };
 
@@ -47,11 +48,20 @@ struct SimResult {
 };
 
 // Controller measurement x = (h ft, theta deg, h' ft/s, Q deg/s) from the plant state.
-control::Vector4 controller_state(const model::PlantState& s, double speed_ftps);
+using control::controller_state;
 // The design matrix B0m = au * B0 in controller units for a plant.
 Eigen::Matrix2d design_input_matrix(const model::DivePlaneModel& plant, double au);
+// The DepthAutopilot of a configuration (the law, generator, filter and vehicle speed of `cfg`).
+control::DepthAutopilotParams depth_autopilot_params(const SimConfig& cfg, const control::SampleClockParams& clock);
 
-// Runs one scenario; `observer` (optional) sees every sample (for CSV output).
-SimResult run_scenario(const SimConfig& cfg, const std::function<void(const SimSample&)>& observer = {});
+// What the autopilot receives of a measured state: identity in the batch runs; a test that compares
+// with a DDS run passes the state through the wire adapters (node/wire.hpp) so rounding is the same.
+using MeasurementChannel = std::function<model::PlantState(const model::PlantState&)>;
+
+// Runs one scenario; `observer` (optional) sees every sample (for CSV output). The autopilot answers
+// sample k (time k * dt) as dive-autopilot answers the plant's state k: the first sample initialises
+// it (the planes stay where they are for one step), each later one integrates over dt.
+SimResult run_scenario(const SimConfig& cfg, const std::function<void(const SimSample&)>& observer = {},
+                       const MeasurementChannel& channel = {});
 
 }  // namespace dive::sim

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "model/units.hpp"
 #include "supervision/detectors.hpp"
 
 namespace dive::supervision {
@@ -24,7 +25,8 @@ enum class Reason {
   NonFinite,
   OperatingLimit,
   OperatorResume,
-  Recovered
+  Recovered,
+  TimeReset
 };
 
 const char* to_string(Mode m);
@@ -33,7 +35,7 @@ const char* to_string(Reason r);
 struct SupervisorParams {
   double status_deadline_s = 0.25;      // no autopilot status for this long: frozen or dead
   double state_timeout_s = 2.0;         // no vehicle state for this long: SAFE
-  double saturation_hold_s = 10.0;      // a plane at its limit this long
+  double saturation_hold_s = 10.0;      // a plane at its limit this long, with no progress (below): a fault
   double tracking_envelope_m = 3.0;     // |h - h_model| around the reference-model response
   double tracking_clear_m = 2.0;
   double tracking_hold_s = 2.0;
@@ -41,14 +43,21 @@ struct SupervisorParams {
   double prediction_error_clear = 0.04;
   double prediction_error_hold_s = 2.0;
   unsigned pinned_mask = 60;            // which at_projection_bound bits count (default mu, sigma)
-  double pinned_hold_s = 10.0;
-  double max_pitch_rad = 0.35;          // operating limits
-  double min_depth_m = 0.0, max_depth_m = 300.0;
+  double pinned_hold_s = 10.0;          // estimates at a bound this long, with no progress: a fault
+  // Loss of progress: |h - h_model| at least progress_floor_m and not smaller than progress_window_s ago.
+  // Saturation and pinned estimates count only together with it (hard manoeuvres saturate; sigma sits
+  // at its bound in normal operation).
+  double progress_floor_m = 2.0;
+  double progress_window_s = 10.0;
+  double max_pitch_rad = model::rad_from_deg(20.0);  // operating limits
+  double min_depth_m = -1.0, max_depth_m = 300.0;  // a surface target (0 m) must be flyable
+  double target_margin_m = 1.0;         // the autopilot's accepted targets lie this far inside the depth limits
   double max_depth_rate_mps = 2.0;
   double limit_hold_s = 0.5;
   double backup_grace_s = 30.0;         // in BACKUP with limits still exceeded this long: SAFE
   double recovery_s = 10.0;             // autopilot healthy this long before NOMINAL again
-  double bumpless_max_step_rad = 0.035; // |u_autopilot - u_backup| allowed at hand-back (2 deg)
+  double bumpless_max_step_rad = model::rad_from_deg(2.0);  // |u_autopilot - u_backup| allowed at hand-back
+  double bumpless_filter_s = 1.0;       // the gap is low-passed: a quiet second, not one quiet sample
   bool require_operator_ack = false;    // recovery also needs `divectl resume`
   int max_auto_recoveries = 2;          // more faults than this within the window latch BACKUP until resume
   double recovery_window_s = 600.0;
@@ -71,7 +80,7 @@ struct SupervisorInputs {
   unsigned at_projection_bound = 0;
   bool bow_saturated = false, stern_saturated = false;
   double model_tracking_error_m = 0.0;  // h - h_model (reference-model response)
-  double command_gap_rad = 0.0;         // max |u_autopilot - u_backup| for bumpless hand-back
+  double command_gap_rad = 0.0;         // max |u_autopilot - u_applied| of the same step, for the hand-back
   bool operator_resume = false;         // edge: a resume request arrived this cycle
 };
 
@@ -83,12 +92,33 @@ struct SupervisorDecision {
   std::string detail;       // human-readable, e.g. the value that tripped
 };
 
+// What the detectors saw in the last update (for logs and for measuring margins).
+struct SupervisorSignals {
+  double tracking_error_m = 0.0;     // |h - h_model| now
+  double error_then_m = 0.0;         // |h - h_model| progress_window_s ago
+  bool no_progress = false;          // ProgressMonitor verdict
+  bool saturated_held = false;       // a plane at its limit for saturation_hold_s
+  bool pinned_held = false;          // masked estimates at a bound for pinned_hold_s
+  double command_gap_filtered_rad = 0.0;
+};
+
 class Supervisor {
  public:
   explicit Supervisor(const SupervisorParams& p);
   SupervisorDecision update(double now_s, const SupervisorInputs& in);
+  // The vehicle's time went backwards (a restarted plant): every detector starts afresh and the backup
+  // drives, as at start-up; the autopilot earns the planes back through the normal recovery path.
+  // Not an autopilot fault: it does not count toward the latch. SAFE for an exceeded limit stays SAFE
+  // (only an operator leaves it); SAFE for lost state becomes BACKUP.
+  SupervisorDecision restart(double now_s, std::string detail);
+  // The autopilot was replaced by a new incarnation (its status sequence started again) faster than
+  // the status deadline could see it gone: a fault (it died), and like a fresh autopilot at start-up the
+  // new one drives only after recovery_s of health. No-op outside NOMINAL (it is being proven already).
+  SupervisorDecision autopilot_restarted(double now_s, std::string detail);
   [[nodiscard]] Mode mode() const { return decision_.mode; }
   [[nodiscard]] const SupervisorDecision& decision() const { return decision_; }
+  [[nodiscard]] const SupervisorSignals& signals() const { return signals_; }
+  [[nodiscard]] const SupervisorParams& params() const { return p_; }
 
  private:
   // First active autopilot fault, or Reason::None.
@@ -97,8 +127,12 @@ class Supervisor {
 
   SupervisorParams p_;
   HoldDetector status_timeout_, liveliness_, non_finite_, saturation_, pinned_, limits_, state_timeout_;
+  HoldDetector saturation_fault_, pinned_fault_;  // held condition AND no progress, with the clear hold
   ThresholdDetector tracking_, prediction_;
+  ProgressMonitor progress_;
+  LowPass gap_filter_;
   SupervisorDecision decision_;
+  SupervisorSignals signals_;
   double healthy_since_s_ = -1.0;  // < 0: not healthy
   double limit_in_backup_since_s_ = -1.0;
   bool resume_pending_ = false;

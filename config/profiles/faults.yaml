@@ -1,6 +1,9 @@
 # Fault injection on a 1x sea: the soak itself kills the autopilot mid-dive (SIGKILL, restarted 20 s later)
 # and freezes it during a hold (SIGSTOP, SIGCONT 15 s later), and kills the watchdog once (restarted 10 s later:
-# it comes back in BACKUP and hands the planes back after its recovery time). Every autopilot fault
+# it comes back in BACKUP and hands the planes back after its recovery time). It also freezes the plant for
+# 3 s of wall time (no state beyond the watchdog's 2 s state timeout: SAFE with the safe command held, then
+# the backup once states are back, then the autopilot after its recovery time) and the recorder for 0.1 s
+# (less than the plant's writer history holds in lockstep: nothing may be lost). Every autopilot fault
 # must send the watchdog to BACKUP within max_detection_s of simulated time; faults are 600 s apart
 # so the watchdog's latch (max_auto_recoveries in its window) never engages. Times in simulated s,
 # applied at the first progress sample at or after them (about 5 s late in lockstep).
@@ -18,6 +21,8 @@ faults:
     - {at_s: 100, action: kill, target: dive-autopilot, for_s: 20}
     - {at_s: 750, action: pause, target: dive-autopilot, for_s: 15}
     - {at_s: 1350, action: kill, target: dive-watchdog, for_s: 10}
+    - {at_s: 1050, action: pause, target: dive-plant, for_wall_s: 3}
+    - {at_s: 1650, action: pause, target: dive-record, for_wall_s: 0.1}
 pass:
   max_detection_s: 1.0
   max_settled_error_m: 1.0    # a mid-dive kill leaves the backup's slower reference to finish the dive:

@@ -8,10 +8,10 @@ commands:
     - {at_s: 0, depth_m: 29.144}
     - {at_s: 300, depth_m: 20.0}
 pass:
-  # Settled error 200 s after each command, waves included: 0.775 m when the L1 law flies the dives;
-  # 1.02 m in a CI run where a saturation take-over held the slower backup in a dive for ~190 s (the
-  # bumpless hand-back waits for planes banging at +-30 deg to come within 2 deg). 1.0 failed that run.
-  max_settled_error_m: 1.5
+  # Settled error 200 s after each command, waves included. At the sea this profile names (the DDS plant
+  # drew the disturbance 1.41x too strong until issue 9), 0.20-0.23 m over seeds 55-57 with no fallback;
+  # 1.0 m is the session-2 threshold, restored (it had been loosened to 1.5 m against the 1.41x sea).
+  max_settled_error_m: 1.0
   max_pitch_deg: 5.0
   final_mode: NOMINAL
   max_backup_fraction: 0.2

@@ -32,8 +32,9 @@ pass:
   max_settled_error_m: 0.35
   max_pitch_deg: 2.0
   final_mode: NOMINAL
-  # A take-over for saturation (planes chattering at the limit) is then handed back only once the
-  # noisy command is within 2 deg of the applied planes: measured 0 to 180 s of BACKUP per hour
-  # (0-5.0 %, 6 runs over 5 seeds, docs/soak.md); 0.05 failed a CI run at 0.0501.
-  max_backup_fraction: 0.10
+  # Restored to the session-2 budget (issue 9). It had been loosened to 10 % because a saturation take-over
+  # was handed back only once the noisy command came within 2 deg of the applied planes (up to 180 s of
+  # BACKUP an hour). Saturation is now a fault only with a loss of progress, and the hand-back compares
+  # the status and the planes of the same step, low-passed (docs/soak.md).
+  max_backup_fraction: 0.05
   max_lost_samples: 0

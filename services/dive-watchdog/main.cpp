@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   dive::node::add_common_options(app, common);
   CLI11_PARSE(app, argc, argv);
   dive::node::apply_logging(common);
+  if (const int rc = dive::node::check_security(common, "watchdog", "dive-watchdog")) return rc;
   try {
     const auto sim_cfg = dive::config::load_sim_config(common.config_dir);
     const auto svc = dive::node::load_service_config(common.config_dir);

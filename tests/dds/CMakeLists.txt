@@ -4,13 +4,14 @@ add_executable(command_peer command_peer.cpp)
 target_link_libraries(command_peer PRIVATE dive_dds)
 
 add_executable(dds_layer_test
+  command_gate_test.cpp
   failover_test.cpp
   ownership_test.cpp
   pubsub_test.cpp
   qos_config_test.cpp
   waitset_test.cpp
 )
-target_link_libraries(dds_layer_test PRIVATE dive_dds GTest::gtest_main)
+target_link_libraries(dds_layer_test PRIVATE dive_dds dive_node GTest::gtest_main)
 target_compile_definitions(dds_layer_test PRIVATE
   DIVE_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../config"
   COMMAND_PEER_PATH="$<TARGET_FILE:command_peer>")

@@ -6,6 +6,7 @@
 #include "dds/dive_topics.hpp"
 #include "dds/strings.hpp"
 #include "dds/writer.hpp"
+#include "test_insecure.hpp"
 
 #include <unistd.h>
 
@@ -25,7 +26,7 @@ int main(int argc, char** argv) {
   try {
     const QosProfiles profiles = load_qos_profiles(argv[1]);
     const QosProfile& qos = find_profile(profiles, "command");
-    Participant participant(static_cast<dds_domainid_t>(std::stoi(argv[2])));
+    Participant participant(static_cast<dds_domainid_t>(std::stoi(argv[2])), test::kInsecure);
     Topic<dive_HydroplaneCommand> topic(participant, argv[3], qos);
     Writer<dive_HydroplaneCommand> writer(participant, topic, qos);
     if (!writer.wait_for_readers(1, std::chrono::seconds(20))) {

@@ -92,7 +92,7 @@ class CrossProcessFailover : public ::testing::Test {
   static bool from(const dive_HydroplaneCommand& c, const char* source) { return get_string(c.source_id) == source; }
 
   QosProfiles profiles_;
-  Participant participant_{test_domain()};
+  Participant participant_{test_domain(), kInsecure};
   std::optional<Topic<dive_HydroplaneCommand>> topic_;
   std::optional<Reader<dive_HydroplaneCommand>> reader_;
   std::optional<Writer<dive_HydroplaneCommand>> backup_;

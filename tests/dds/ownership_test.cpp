@@ -59,7 +59,7 @@ class ExclusiveOwnership : public ::testing::Test {
     return seen;
   }
 
-  Participant participant_{test_domain()};
+  Participant participant_{test_domain(), kInsecure};
   Topic<dive_HydroplaneCommand> topic_{participant_, topic_name("command"), command_profile(0)};
   QosProfile reader_profile_ = command_profile(0);
   Reader<dive_HydroplaneCommand> reader_{participant_, topic_, reader_profile_};

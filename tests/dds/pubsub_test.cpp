@@ -30,7 +30,7 @@ dive_VehicleState make_state(std::uint64_t step) {
 }
 
 TEST(PubSub, VehicleStateRoundTripKeepsEveryField) {
-  Participant participant(test_domain());
+  Participant participant(test_domain(), kInsecure);
   Topic<dive_VehicleState> topic(participant, topic_name("state"), reliable());
   Reader<dive_VehicleState> reader(participant, topic, reliable());
   Writer<dive_VehicleState> writer(participant, topic, reliable());
@@ -63,7 +63,7 @@ TEST(PubSub, VehicleStateRoundTripKeepsEveryField) {
 }
 
 TEST(PubSub, TakeLatestDrainsAndReturnsNewest) {
-  Participant participant(test_domain());
+  Participant participant(test_domain(), kInsecure);
   Topic<dive_VehicleState> topic(participant, topic_name("state"), reliable(64));
   Reader<dive_VehicleState> reader(participant, topic, reliable(64));
   Writer<dive_VehicleState> writer(participant, topic, reliable(64));
@@ -80,7 +80,7 @@ TEST(PubSub, TakeLatestDrainsAndReturnsNewest) {
 }
 
 TEST(PubSub, ReadLeavesSamplesTakeRemovesThem) {
-  Participant participant(test_domain());
+  Participant participant(test_domain(), kInsecure);
   Topic<dive_VehicleState> topic(participant, topic_name("state"), reliable());
   Reader<dive_VehicleState> reader(participant, topic, reliable());
   Writer<dive_VehicleState> writer(participant, topic, reliable());
@@ -96,7 +96,7 @@ TEST(PubSub, ReadLeavesSamplesTakeRemovesThem) {
 TEST(PubSub, TransientLocalLateJoinerGetsLastDepthReference) {
   QosProfile profile = reliable(1);
   profile.durability = Durability::TransientLocal;
-  Participant participant(test_domain());
+  Participant participant(test_domain(), kInsecure);
   Topic<dive_DepthReference> topic(participant, topic_name("reference"), profile);
   Writer<dive_DepthReference> writer(participant, topic, profile);
   for (std::uint64_t id = 1; id <= 3; ++id) {
@@ -121,7 +121,7 @@ TEST(PubSub, TransientLocalLateJoinerGetsLastDepthReference) {
 }
 
 TEST(PubSub, VolatileLateJoinerGetsNothing) {
-  Participant participant(test_domain());
+  Participant participant(test_domain(), kInsecure);
   Topic<dive_DepthReference> topic(participant, topic_name("reference"), reliable(1));
   Writer<dive_DepthReference> writer(participant, topic, reliable(1));
   dive_DepthReference ref{};
@@ -135,7 +135,7 @@ TEST(PubSub, VolatileLateJoinerGetsNothing) {
 TEST(PubSub, RequestedDeadlineMissedWhenWriterStops) {
   QosProfile profile = reliable(1);
   profile.deadline_s = 0.05;
-  Participant participant(test_domain());
+  Participant participant(test_domain(), kInsecure);
   Topic<dive_VehicleState> topic(participant, topic_name("state"), profile);
   Reader<dive_VehicleState> reader(participant, topic, profile);
   Writer<dive_VehicleState> writer(participant, topic, profile);
@@ -160,7 +160,7 @@ TEST(PubSub, RequestedDeadlineMissedWhenWriterStops) {
 }
 
 TEST(PubSub, MatchedStatusesCountPeers) {
-  Participant participant(test_domain());
+  Participant participant(test_domain(), kInsecure);
   Topic<dive_AutopilotStatus> topic(participant, topic_name("status"), reliable());
   Writer<dive_AutopilotStatus> writer(participant, topic, reliable());
   EXPECT_EQ(writer.publication_matched().current_count, 0U);
@@ -178,7 +178,7 @@ TEST(PubSub, MatchedStatusesCountPeers) {
 TEST(PubSub, IncompatibleOwnershipIsReportedNotMatched) {
   QosProfile exclusive = reliable();
   exclusive.ownership = Ownership::Exclusive;
-  Participant participant(test_domain());
+  Participant participant(test_domain(), kInsecure);
   Topic<dive_HydroplaneCommand> topic(participant, topic_name("command"), reliable());
   Reader<dive_HydroplaneCommand> reader(participant, topic, exclusive);
   WaitSet ws(participant);
@@ -195,25 +195,31 @@ TEST(PubSub, IncompatibleOwnershipIsReportedNotMatched) {
   EXPECT_EQ(reader.subscription_matched().current_count, 0U);
 }
 
-TEST(PubSub, DescriptorsKeepXTypesTypeInformation) {
-  // idlc keeps type information unless NO_TYPE_INFO (-t) is given; generic tools need it.
+TEST(PubSub, DescriptorsCarryNoTypeInformation) {
+  // idl/CMakeLists.txt passes NO_TYPE_INFO (idlc -t): with type information, Cyclone 0.10.2 asks a
+  // foreign participant whose type id differs for its type object and crashes on the reply of a
+  // newer Cyclone (docs/security.md, "Foreign participants and the type-lookup crash"). Without it
+  // matching is by type name and no type lookup is ever requested.
   for (const dds_topic_descriptor_t* d :
        {&TopicTraits<dive_VehicleState>::descriptor(), &TopicTraits<dive_HydroplaneCommand>::descriptor(),
         &TopicTraits<dive_DepthReference>::descriptor(), &TopicTraits<dive_AutopilotStatus>::descriptor(),
-        &TopicTraits<dive_SupervisorEvent>::descriptor(), &TopicTraits<dive_OperatorRequest>::descriptor()}) {
-    EXPECT_NE(d->m_flagset & DDS_TOPIC_XTYPES_METADATA, 0U) << d->m_typename;
-    EXPECT_GT(d->type_information.sz, 0U) << d->m_typename;
+        &TopicTraits<dive_SupervisorEvent>::descriptor(), &TopicTraits<dive_OperatorRequest>::descriptor(),
+        &TopicTraits<dive_PlantStatus>::descriptor()}) {
+    EXPECT_EQ(d->m_flagset & DDS_TOPIC_XTYPES_METADATA, 0U) << d->m_typename;
+    EXPECT_EQ(d->type_information.sz, 0U) << d->m_typename;
   }
-  Participant participant(test_domain());
+  Participant participant(test_domain(), kInsecure);
   Topic<dive_VehicleState> topic(participant, topic_name("state"), reliable());
   dds_typeinfo_t* info = nullptr;
-  ASSERT_EQ(dds_get_typeinfo(topic.handle(), &info), DDS_RETCODE_OK);
-  EXPECT_EQ(dds_free_typeinfo(info), DDS_RETCODE_OK);
+  EXPECT_NE(dds_get_typeinfo(topic.handle(), &info), DDS_RETCODE_OK);
+  if (info != nullptr) {
+    EXPECT_EQ(dds_free_typeinfo(info), DDS_RETCODE_OK);
+  }
 }
 
 TEST(PubSub, StandardTopicsAndProfilesFromConfig) {
   const auto profiles = load_qos_profiles(DIVE_CONFIG_DIR "/qos.yaml");
-  Participant participant(test_domain());
+  Participant participant(test_domain(), kInsecure);
   auto topic = make_topic<dive_SupervisorEvent>(participant, profiles);
   EXPECT_EQ(topic.name(), "dive/supervisor_event");
   Writer<dive_SupervisorEvent> writer(participant, topic, profile_for<dive_SupervisorEvent>(profiles));

@@ -11,7 +11,8 @@ namespace dive::dds {
 namespace {
 
 const char* const kProfileNames[] = {"state",     "command",          "command_backup",   "command_override",
-                                     "reference", "autopilot_status", "supervisor_event", "operator_request"};
+                                     "reference", "autopilot_status", "supervisor_event", "operator_request",
+                                     "plant_status"};
 
 TEST(QosConfig, ShippedFileHasEveryTopicProfile) {
   const QosProfiles profiles = load_qos_profiles(DIVE_CONFIG_DIR "/qos.yaml");
@@ -117,7 +118,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"NoProfilesKey", "state:\n  reliability: reliable\n", {"state", "unknown key", "profiles"}},
         BadCase{"EmptyDocument", "", {"profiles"}},
         BadCase{"SyntaxError", "profiles:\n  s: {reliability: reliable\n", {"test.yaml"}},
-        BadCase{"LineNumberReported", "profiles:\n  s:\n    history: keep_last\n    depth: -3\n", {"test.yaml:4:"}}),
+        BadCase{"LineNumberReported", "profiles:\n  s:\n    history: keep_last\n    depth: -3\n", {"test.yaml: profiles.s.depth: -3", "[line 4]"}}),
     [](const ::testing::TestParamInfo<BadCase>& info) { return std::string(info.param.name); });
 
 TEST(QosConfig, MissingFileNamesThePath) {

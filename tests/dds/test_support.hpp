@@ -4,6 +4,7 @@
 #include "dds/participant.hpp"
 #include "dds/qos.hpp"
 #include "dds/waitset.hpp"
+#include "test_insecure.hpp"
 
 #include <gtest/gtest.h>
 #include <fcntl.h>

@@ -22,7 +22,7 @@ static_assert(!std::is_copy_assignable_v<Writer<dive_VehicleState>>);
 static_assert(std::is_move_assignable_v<Reader<dive_VehicleState>>);
 
 TEST(WaitSet, TimesOutWithNothingTriggered) {
-  Participant participant(test_domain());
+  Participant participant(test_domain(), kInsecure);
   WaitSet ws(participant);
   const auto r = ws.wait(10ms);
   EXPECT_TRUE(r.timed_out());
@@ -30,7 +30,7 @@ TEST(WaitSet, TimesOutWithNothingTriggered) {
 }
 
 TEST(WaitSet, ReadConditionTriggersOnDataAndNamesIt) {
-  Participant participant(test_domain());
+  Participant participant(test_domain(), kInsecure);
   Topic<dive_OperatorRequest> topic(participant, topic_name("operator"), reliable());
   Reader<dive_OperatorRequest> reader(participant, topic, reliable());
   Writer<dive_OperatorRequest> writer(participant, topic, reliable());
@@ -55,7 +55,7 @@ TEST(WaitSet, ReadConditionTriggersOnDataAndNamesIt) {
 }
 
 TEST(WaitSet, WakeFromAnotherThreadEndsAnInfiniteWait) {
-  Participant participant(test_domain());
+  Participant participant(test_domain(), kInsecure);
   WaitSet ws(participant);
   std::thread waker([&ws] { ws.wake(); });
   const auto r = ws.wait(kInfinite);
@@ -68,7 +68,7 @@ TEST(WaitSet, WakeFromAnotherThreadEndsAnInfiniteWait) {
 }
 
 TEST(WaitSet, SigintWakesTheWaitSet) {
-  Participant participant(test_domain());
+  Participant participant(test_domain(), kInsecure);
   WaitSet ws(participant);
   {
     ShutdownSignal shutdown(ws);
@@ -97,7 +97,7 @@ TEST(DdsError, NamesTheCallAndCycloneReason) {
 }
 
 TEST(DdsError, FailedCreateThrowsWithTopicName) {
-  Participant participant(test_domain());
+  Participant participant(test_domain(), kInsecure);
   try {
     Topic<dive_VehicleState> bad(participant, "no spaces allowed!", reliable());
     FAIL() << "an invalid topic name must be rejected";

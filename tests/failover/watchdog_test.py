@@ -3,11 +3,14 @@
 status deadline 0.25 s, recovery 10 s, bumpless step 2 deg; the plant runs at 50 Hz x5 (4 ms wall period)."""
 import argparse
 import math
+import os
 import signal
 import sys
 import time
 
-from harness import Vehicle, reference_response
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
+from dive import config, envelope  # noqa: E402
+from dive.harness import Vehicle  # noqa: E402
 
 FT = 0.3048
 DEADLINE_S, PERIOD_WALL_S, BUMPLESS_RAD = 0.25, 0.02 / 5, math.radians(2.0)
@@ -42,8 +45,14 @@ def manoeuvre_then_fault(v, fault_sig):
     v.wait_for(lambda s: time.time_ns() > end_ns, 10, "2 s after detection")
     window = v.samples_between(fault_ns, end_ns)
     assert window, "no samples during take-over"
+    # The ideal response to the 10 -> 30 ft step (command generator, then reference model: (s + w)^-6 at
+    # zeta 1), computed by the C++ classes themselves (tools/envelope-replay), in ft.
+    model = config.section("autopilot.yaml", "autopilot", v.config)["reference_model"]
+    response = envelope.ideal_response(10, 30, max(s["sim_time_s"] for s in window) - t_before + 1,
+                                       model["omega1_radps"], model["zeta1"], envelope.find_tool(v.bin))
+
     def worst_for(t_cmd):
-        return max(abs(s["depth_m"] / FT - reference_response(s["sim_time_s"] - t_cmd, 10, 30)) for s in window)
+        return max(abs(s["depth_m"] / FT - response(s["sim_time_s"] - t_cmd)) for s in window)
     # The command time in the bracket that the vehicle's response fits best (0.02 s = one plant step).
     n = max(1, round((t_after - t_before) / 0.02))
     worst, t_cmd = min((worst_for(t_before + (t_after - t_before) * k / n), t_before + (t_after - t_before) * k / n)
@@ -61,12 +70,25 @@ def recover(v, restart):
     v.wait_mode("NOMINAL", 60)
     ev = v.status()["watchdog"]
     back_s = (ev["since_ns"] - t0) * 1e-9
-    step = float(ev["detail"].split("plane step ")[1].split()[0])
     print(f"back to NOMINAL {back_s:.1f} s after restart ({ev['reason']}: {ev['detail']})")
     assert ev["reason"] == "RECOVERED", ev
     # recovery_s = 10 s of vehicle time = 2 s of wall time at the x5 multiplier.
     assert back_s >= 10.0 / 5, "recovery must wait for the autopilot to be healthy for recovery_s"
-    assert step <= BUMPLESS_RAD, step
+    # The bump, from independent evidence: the applied planes the plant reports (not the supervisor's
+    # own gap) across the step where the applied command's source goes from the backup back to the
+    # autopilot. The watch samples are a few plant steps apart, so the change also holds the planes'
+    # own motion over those steps; it still must stay within the bumpless bound.
+    v.wait_for(lambda s: s.get("command_source") not in (None, "backup", "safe"), 30, "the autopilot's planes applied")
+    with v.cond:
+        samples = [s for (_, s) in v.samples]
+    k = max(i for i in range(1, len(samples)) if samples[i - 1].get("command_source") == "backup"
+            and samples[i].get("command_source") not in ("backup", "safe"))
+    before, after = samples[k - 1], samples[k]
+    bump_deg = max(abs(after["bow_deg"] - before["bow_deg"]), abs(after["stern_deg"] - before["stern_deg"]))
+    print(f"hand-back: applied planes {before['bow_deg']:.3f}/{before['stern_deg']:.3f} deg (backup, step "
+          f"{before['step']}) -> {after['bow_deg']:.3f}/{after['stern_deg']:.3f} deg ({after['command_source']}, "
+          f"step {after['step']}): change {bump_deg:.3f} deg")
+    assert bump_deg <= math.degrees(BUMPLESS_RAD), bump_deg
     # No plane jump at the hand-back beyond the bumpless bound between consecutive samples.
     around = v.samples_between(ev["since_ns"] - 500_000_000, ev["since_ns"] + 1_000_000_000)
     jumps = [max(abs(a["bow_deg"] - b["bow_deg"]), abs(a["stern_deg"] - b["stern_deg"])) for a, b in zip(around, around[1:])]

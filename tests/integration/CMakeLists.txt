@@ -1,5 +1,7 @@
 # Real processes on loopback with a test-unique DDS domain (see closed_loop_dds_test.py).
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
+# Services run secured, as users run them: the keystore made by the fixture in tests/security.
+set(DIVE_TEST_SECURITY_ENV "DIVE_KEYSTORE=${CMAKE_BINARY_DIR}/test-keystore")
 if(TARGET dive-plant AND TARGET dive-autopilot AND TARGET divectl)
   # Test-only fault injector: publishes malformed references/commands straight onto the topics.
   add_executable(raw_publisher raw_publisher.cpp)
@@ -11,6 +13,44 @@ if(TARGET dive-plant AND TARGET dive-autopilot AND TARGET divectl)
              COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/closed_loop_dds_test.py ${case}
                      --bin-dir ${PROJECT_BINARY_DIR}/services --config ${PROJECT_SOURCE_DIR}/config
                      --raw-publisher $<TARGET_FILE:raw_publisher>)
-    set_tests_properties(integration_${case} PROPERTIES TIMEOUT 300 LABELS integration RUN_SERIAL TRUE)
+    set_tests_properties(integration_${case} PROPERTIES TIMEOUT 300 LABELS integration RUN_SERIAL TRUE
+                      FIXTURES_REQUIRED keystore ENVIRONMENT "${DIVE_TEST_SECURITY_ENV}")
   endforeach()
+
+  # Issue 11: one case in batch (dive-sim's loop) and over DDS lockstep: identical plane histories.
+  add_executable(lockstep_twin lockstep_twin.cpp ${PROJECT_SOURCE_DIR}/services/dive-autopilot/reference_gate.cpp)
+  target_include_directories(lockstep_twin PRIVATE ${PROJECT_SOURCE_DIR}/services/dive-autopilot)
+  target_link_libraries(lockstep_twin PRIVATE dive_node)
+  add_test(NAME integration_same_autopilot_batch_and_dds
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/same_autopilot_test.py
+                   --bin-dir ${PROJECT_BINARY_DIR}/services --config ${PROJECT_SOURCE_DIR}/config
+                   --raw-publisher $<TARGET_FILE:raw_publisher> --twin $<TARGET_FILE:lockstep_twin>)
+  set_tests_properties(integration_same_autopilot_batch_and_dds PROPERTIES TIMEOUT 600 LABELS integration
+                       RUN_SERIAL TRUE FIXTURES_REQUIRED keystore ENVIRONMENT "${DIVE_TEST_SECURITY_ENV}")
+
+  # Issue 9: the plant status topic, dive-record on a failing disk, heartbeats (plant_status_test.py).
+  if(TARGET dive-record AND TARGET dive-health)
+    foreach(case plant_status_topic record_full_disk record_file_limit record_unwritable_file heartbeat_stop_cont)
+      add_test(NAME integration_${case}
+               COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/plant_status_test.py ${case}
+                       --bin-dir ${PROJECT_BINARY_DIR}/services --config ${PROJECT_SOURCE_DIR}/config
+                       --raw-publisher $<TARGET_FILE:raw_publisher>)
+      set_tests_properties(integration_${case} PROPERTIES TIMEOUT 300 LABELS integration RUN_SERIAL TRUE
+                      FIXTURES_REQUIRED keystore ENVIRONMENT "${DIVE_TEST_SECURITY_ENV}")
+    endforeach()
+  endif()
+
+  # Issue 11: CLI habits (cli_test.py): --version, env in --help, global options after the subcommand,
+  # the config found from any directory, and cmake --install.
+  if(TARGET dive-record AND TARGET dive-health AND TARGET dive-watchdog)
+    foreach(case version help_lists_env global_options_anywhere watch_from_any_cwd installed_tree)
+      add_test(NAME integration_cli_${case}
+               COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.py ${case}
+                       --bin-dir ${PROJECT_BINARY_DIR}/services --config ${PROJECT_SOURCE_DIR}/config
+                       --build-dir ${PROJECT_BINARY_DIR} --source-dir ${PROJECT_SOURCE_DIR} --cmake ${CMAKE_COMMAND}
+                       --project-version ${PROJECT_VERSION} --dds-version ${CycloneDDS_VERSION})
+      set_tests_properties(integration_cli_${case} PROPERTIES TIMEOUT 300 LABELS "integration;cli" RUN_SERIAL TRUE
+                        FIXTURES_REQUIRED keystore ENVIRONMENT "${DIVE_TEST_SECURITY_ENV}")
+    endforeach()
+  endif()
 endif()

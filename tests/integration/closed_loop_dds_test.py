@@ -1,10 +1,10 @@
 #!/usr/bin/env python3
 """Integration tests: the real dive-plant and dive-autopilot processes on loopback DDS, driven by divectl.
 
-Each case uses its own DDS domain (an id locked by tools/dds_domain.py) so parallel runs do not meet, on the
+Each case uses its own DDS domain (an id locked by tools/dive/domain.py) so parallel runs do not meet, on the
 loopback interface only. Nothing sleeps for synchronisation: every wait is a process exit with a
 timeout, a repeated divectl query with a deadline, or a condition variable on a process's log.
-Paper targets (Table 3, h* = 10 ft, au = 1.6): Ts 120.2985 s, max bow 9.6232 deg, max stern 1.2490 deg.
+Paper targets: Table 3 (h* = 10 ft, au = 1.6) from common/sim/paper_tables.hpp via tools/dive/paper.py.
 """
 import argparse
 import json
@@ -12,76 +12,32 @@ import os
 import re
 import subprocess
 import sys
-import threading
-import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
-from dds_domain import claim_domain  # noqa: E402
+from dive import paper  # noqa: E402
+from dive.domain import claim_domain  # noqa: E402
+from dive.harness import Services, service_env, wait_until  # noqa: E402
 
 DOMAIN = claim_domain()  # one per test process, held until it exits
-PAPER_TS, PAPER_BOW, PAPER_STERN = 120.2985, 9.6232, 1.2490
 
 
 def case_env(args):
     """Environment of every process of one case: a test-unique domain, the shipped Cyclone
     configuration pinned to the loopback interface (no test traffic leaves the host)."""
-    return dict(os.environ, DIVE_DOMAIN=str(DOMAIN), DIVE_CONFIG=args.config,
-                CYCLONEDDS_URI="file://" + os.path.join(args.config, "cyclonedds.xml"),
-                DIVE_DDS_AUTODETERMINE="false", DIVE_DDS_INTERFACE="lo")
+    return service_env(args.config, DOMAIN, loopback=True)
 
 
-class LogWatcher:
-    """Collects a process's output lines on a thread; wait_for() blocks on a condition variable
-    until a line matches (or the process exits, or the timeout passes)."""
+class System(Services):
+    """dive-plant (its log captured with capture_plant) and, unless autopilot=False, dive-autopilot."""
 
-    def __init__(self, stream, name):
-        self.lines, self.closed, self.name = [], False, name
-        self.cond = threading.Condition()
-        self.thread = threading.Thread(target=self._pump, args=(stream,), daemon=True)
-        self.thread.start()
-
-    def _pump(self, stream):
-        for line in stream:
-            sys.stdout.write(f"[{self.name}] {line}")
-            with self.cond:
-                self.lines.append(line.rstrip("\n"))
-                self.cond.notify_all()
-        with self.cond:
-            self.closed = True
-            self.cond.notify_all()
-
-    def find(self, pattern):
-        with self.cond:
-            return [m for m in (re.search(pattern, l) for l in self.lines) if m]
-
-    def wait_for(self, pattern, timeout):
-        rx = re.compile(pattern)
-        with self.cond:
-            self.cond.wait_for(lambda: self.closed or any(rx.search(l) for l in self.lines), timeout)
-            return next((m for m in (rx.search(l) for l in self.lines) if m), None)
-
-    def join(self, timeout):
-        self.thread.join(timeout)
-
-
-class System:
     def __init__(self, args, plant_args, autopilot=True, capture_plant=False):
-        self.bin, self.config = args.bin_dir, args.config
+        super().__init__(args.bin_dir, case_env(args))
+        self.config = args.config
         self.raw_publisher = getattr(args, "raw_publisher", None)
-        self.env = case_env(args)
-        out = dict(stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True) if capture_plant else {}
-        self.procs = [subprocess.Popen([self.exe("dive-plant")] + plant_args, env=self.env, **out)]
-        # spdlog writes to stdout, Cyclone to stderr: the plant's log is both, merged.
-        self.plant_log = LogWatcher(self.procs[0].stdout, "dive-plant") if capture_plant else None
+        self.start("dive-plant", plant_args, capture=capture_plant, inherit=not capture_plant)
+        self.plant_log = self.logs["dive-plant"] if capture_plant else None
         if autopilot:
-            self.procs.append(subprocess.Popen([self.exe("dive-autopilot")], env=self.env))
-
-    def exe(self, name):
-        return os.path.join(self.bin, name, name)
-
-    def divectl(self, *argv, timeout=240):
-        return subprocess.run([self.exe("divectl"), *argv], env=self.env, capture_output=True, text=True,
-                              timeout=timeout)
+            self.start("dive-autopilot", inherit=True)
 
     def raw(self, *argv, timeout=60):
         assert self.raw_publisher, "--raw-publisher is required for this case"
@@ -90,37 +46,21 @@ class System:
         print(f"raw_publisher {' '.join(argv)} -> rc {r.returncode}: {r.stdout.strip()} {r.stderr.strip()}")
         return r
 
-    def state(self):
-        """One VehicleState (divectl watch --once --json), as a dict."""
-        r = self.divectl("watch", "--once", "--json", timeout=60)
-        assert r.returncode == 0, (r.returncode, r.stderr)
-        return json.loads(r.stdout.strip().splitlines()[-1])
-
     def status(self):
-        r = self.divectl("status", "--json", timeout=60)
-        return r.returncode, (json.loads(r.stdout) if r.stdout.strip() else None)
+        return self.status_with_rc()
 
     def close(self):
-        for p in self.procs:
-            p.terminate()
-        for p in self.procs:
-            try:
-                assert p.wait(timeout=10) == 0, f"{p.args[0]} exited with {p.returncode}"
-            except subprocess.TimeoutExpired:
-                p.kill()
-                raise
-        if self.plant_log:
-            self.plant_log.join(10)
+        self.stop(check=True)
 
 
-def expect_table3(result, stern_tolerance=0.02):
+def expect_table3(result, stern_tolerance=None):
     assert result.returncode == 0, f"divectl rc {result.returncode}: {result.stderr}"
     m = json.loads(result.stdout.strip().splitlines()[-1])
     print(json.dumps(m))
     assert m["settled"]
-    assert abs(m["settling_time_s"] - PAPER_TS) <= 0.005 * PAPER_TS, m
-    assert abs(m["max_bow_deg"] - PAPER_BOW) <= 0.02 * PAPER_BOW, m
-    assert abs(m["max_stern_deg"] - PAPER_STERN) <= stern_tolerance * PAPER_STERN, m
+    tolerance = {"max_stern_deg": stern_tolerance} if stern_tolerance else None
+    for key, got, want, dev, limit, ok in paper.table3_deviations(m, 10, tolerance):
+        assert ok, f"{key}: {got} vs the paper's {want} (limit {limit * 100:.1f} %): {m}"
 
 
 def lockstep_table3(args):
@@ -174,17 +114,6 @@ BAD_REFERENCES = [  # (target m, stamp age s, pattern the autopilot's last_rejec
     ("10", 3600, r"stale .*\b36\d\d(\.\d+)? s"),  # a valid depth, stamped an hour ago
 ]
 AT_REST_M = 1e-9
-
-
-def wait_until(what, probe, timeout):
-    """Calls probe() until it returns something truthy or `timeout` s pass; each probe is a
-    divectl run, which itself waits for discovery and data, so there is no sleep here."""
-    deadline, last = time.monotonic() + timeout, None
-    while time.monotonic() < deadline:
-        last = probe()
-        if last:
-            return last
-    raise AssertionError(f"timed out after {timeout} s waiting for {what} (last: {last})")
 
 
 def rejects_bad_references(args):

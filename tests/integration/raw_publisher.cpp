@@ -2,6 +2,7 @@
 // onto the topics (divectl refuses these values before publishing, so it cannot send them):
 //
 //   raw_publisher [--domain D --vehicle V --config DIR] reference nan|inf|-5|1000|10 [--stale-s 3600]
+//                 [--request-id N]
 //   raw_publisher [...] command --bow nan --stern 0 [--count 5] [--source-id fuzz]
 //
 // `reference` writes one DepthReference (target as given, parsed with strtod so nan/inf/-inf
@@ -40,9 +41,10 @@ std::optional<double> parse_double(const std::string& text) {
   return v;
 }
 
-int publish_reference(const dive::node::CommonOptions& o, double target_m, double stale_s, dds::Duration timeout) {
+int publish_reference(const dive::node::CommonOptions& o, double target_m, double stale_s,
+                      std::optional<std::uint64_t> request_id, dds::Duration timeout) {
   const auto qos = dds::load_qos_profiles(o.config_dir + "/qos.yaml");
-  dds::Participant participant(o.domain);
+  auto participant = dive::node::make_participant(o);
   auto topic = dds::make_topic<dive_DepthReference>(participant, qos);
   dds::Writer<dive_DepthReference> writer(participant, topic, dds::profile_for<dive_DepthReference>(qos));
   if (!writer.wait_for_readers(1, timeout)) {
@@ -53,7 +55,7 @@ int publish_reference(const dive::node::CommonOptions& o, double target_m, doubl
   dds::set_string(ref.vehicle_id, o.vehicle_id);
   const std::int64_t now = dds::wall_clock_ns();
   ref.stamp_ns = now - static_cast<std::int64_t>(stale_s * 1e9);
-  ref.request_id = static_cast<std::uint64_t>(now);
+  ref.request_id = request_id.value_or(static_cast<std::uint64_t>(now));
   ref.seq = 1;
   ref.target_depth_m = target_m;
   writer.write(ref);
@@ -69,7 +71,7 @@ int publish_reference(const dive::node::CommonOptions& o, double target_m, doubl
 int publish_commands(const dive::node::CommonOptions& o, double bow, double stern, int count,
                      const std::string& source_id, dds::Duration timeout) {
   const auto qos = dds::load_qos_profiles(o.config_dir + "/qos.yaml");
-  dds::Participant participant(o.domain);
+  auto participant = dive::node::make_participant(o);
   auto state_topic = dds::make_topic<dive_VehicleState>(participant, qos);
   auto command_topic = dds::make_topic<dive_HydroplaneCommand>(participant, qos);
   dds::Reader<dive_VehicleState> state_reader(participant, state_topic, dds::profile_for<dive_VehicleState>(qos));
@@ -143,6 +145,8 @@ int main(int argc, char** argv) {
   auto* ref = app.add_subcommand("reference", "Publish one DepthReference");
   ref->add_option("target", target_text, "Target depth in m (nan, inf, -inf accepted)")->required();
   ref->add_option("--stale-s", stale_s, "Back-date stamp_ns by this many seconds")->check(CLI::NonNegativeNumber);
+  std::optional<std::uint64_t> request_id;  // default: the wall-clock stamp, as divectl does
+  ref->add_option("--request-id", request_id, "request_id field (any value: ids need not be monotonic)");
 
   std::string bow_text = "0", stern_text = "0", source_id = "fuzz";
   int count = 1;
@@ -158,6 +162,8 @@ int main(int argc, char** argv) {
     return rc == 0 ? kOk : kUsage;
   }
   dive::node::apply_logging(common);
+  // An authenticated but malformed writer: the identity whose permission covers the topic it writes.
+  if (const int rc = dive::node::check_security(common, *cmd ? "autopilot" : "operator", "raw_publisher")) return rc;
   const auto timeout = std::chrono::duration_cast<dds::Duration>(std::chrono::duration<double>(timeout_s));
   try {
     if (*ref) {
@@ -166,7 +172,7 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "raw_publisher: '%s' is not a number\n", target_text.c_str());
         return kUsage;
       }
-      return publish_reference(common, *target, stale_s, timeout);
+      return publish_reference(common, *target, stale_s, request_id, timeout);
     }
     const auto bow = parse_double(bow_text), stern = parse_double(stern_text);
     if (!bow || !stern) {

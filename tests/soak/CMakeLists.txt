@@ -3,12 +3,15 @@
 # within its limits; gusts, sensor noise/dropouts, injected faults and a depth sequence judge
 # themselves by their own thresholds. About 30-70 s of wall time each.
 find_program(DEBIAN_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)  # python3-yaml/matplotlib are Debian's
+# Services run secured, as users run them: the keystore made by the fixture in tests/security.
+set(DIVE_TEST_SECURITY_ENV "DIVE_KEYSTORE=${CMAKE_BINARY_DIR}/test-keystore")
 if(TARGET dive-record AND DEBIAN_PYTHON3)
   foreach(profile calm sea-1x sea-5x sea-10x gusts sensor-noise faults depth-sequence)
     add_test(NAME soak_${profile}
              COMMAND ${DEBIAN_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/dive-soak run ${PROJECT_SOURCE_DIR}/config/profiles/${profile}.yaml
                      --mode lockstep --duration-s 3600 --out ${CMAKE_CURRENT_BINARY_DIR}/runs
                      --bin-dir ${PROJECT_BINARY_DIR}/services --config ${PROJECT_SOURCE_DIR}/config)
-    set_tests_properties(soak_${profile} PROPERTIES TIMEOUT 900 LABELS soak RUN_SERIAL TRUE)
+    set_tests_properties(soak_${profile} PROPERTIES TIMEOUT 900 LABELS soak RUN_SERIAL TRUE
+                      FIXTURES_REQUIRED keystore ENVIRONMENT "${DIVE_TEST_SECURITY_ENV}")
   endforeach()
 endif()

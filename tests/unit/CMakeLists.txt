@@ -10,9 +10,19 @@ add_executable(core_unit_test
   backup_controller_test.cpp
   environment_test.cpp
   measurement_filter_test.cpp
+  sample_clock_test.cpp
+  awake_clock_test.cpp
+  depth_autopilot_test.cpp
+  world_test.cpp
 )
 target_link_libraries(core_unit_test PRIVATE dive_core GTest::gtest_main)
 gtest_discover_tests(core_unit_test)
+
+# The plant's command protocol (node/plant_protocol.hpp): header-only and pure, no DDS to link.
+add_executable(plant_protocol_test plant_protocol_test.cpp)
+target_include_directories(plant_protocol_test PRIVATE ${PROJECT_SOURCE_DIR}/common)
+target_link_libraries(plant_protocol_test PRIVATE GTest::gtest_main)
+gtest_discover_tests(plant_protocol_test)
 
 add_executable(config_test config_test.cpp)
 target_link_libraries(config_test PRIVATE dive_config GTest::gtest_main)
@@ -34,3 +44,70 @@ add_test(NAME dive_sim_rejects_unreadable_config COMMAND ${CMAKE_COMMAND} -DEXE=
 add_test(NAME dive_sim_json_keys COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:dive-sim>
          "-DARGS=run;--depth-ft;10;--duration-s;200;--json" -DEXPECT_RC=0
          "-DEXPECT_OUTPUT=settling_time_s.*max_bow_deg|max_bow_deg" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+
+# Heartbeat for container healthchecks (node/heartbeat.hpp): pure parts and the atomic file.
+if(TARGET dive_node)
+  add_executable(heartbeat_test heartbeat_test.cpp)
+  target_link_libraries(heartbeat_test PRIVATE dive_node GTest::gtest_main)
+  gtest_discover_tests(heartbeat_test)
+
+  # Wire validation of every received field (node/wire.hpp): pure functions on IDL samples.
+  add_executable(wire_validation_test wire_validation_test.cpp)
+  target_link_libraries(wire_validation_test PRIVATE dive_node GTest::gtest_main)
+  gtest_discover_tests(wire_validation_test)
+
+  # Issue 11: qos.yaml through the one config reader, and the checks across config files at load.
+  add_executable(config_cross_test config_cross_test.cpp)
+  target_link_libraries(config_cross_test PRIVATE dive_node GTest::gtest_main)
+  target_compile_definitions(config_cross_test PRIVATE DIVE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+  gtest_discover_tests(config_cross_test)
+
+  # Options every program shares: global options after a subcommand, config lookup, --version, --help's env.
+  add_executable(cli_options_test cli_options_test.cpp)
+  target_link_libraries(cli_options_test PRIVATE dive_node GTest::gtest_main)
+  target_compile_definitions(cli_options_test PRIVATE DIVE_TEST_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
+                             DIVE_TEST_PROJECT_VERSION="${PROJECT_VERSION}")
+  gtest_discover_tests(cli_options_test)
+endif()
+
+# Issue 11: a bad value in any config file, qos.yaml included, or a check across files that fails, stops
+# every program with exit 2 and "<file>: <key>: <why> (allowed: ...)" (expect_bad_config.cmake).
+if(TARGET dive-plant AND TARGET dive-autopilot AND TARGET dive-watchdog AND TARGET dive-record AND TARGET divectl)
+  set(bad_qos_cases
+      "reliability|    reliability: reliable|    reliability: sometimes|qos.yaml: profiles.state.reliability: unknown value 'sometimes' .allowed: reliable, best_effort."
+      "strength|strength: 10|strength: -3|qos.yaml: profiles.command_backup.strength: -3 is out of range .allowed: an integer in .0, 2147483647.."
+      "typo|deadline_s: 0.25|deadlin_s: 0.25|qos.yaml: profiles.state.deadlin_s: unknown key .allowed: [a-z_, ]*deadline_s")
+  set(cross_cases  # checks across files: only the programs that load every file run them
+      "override_strength|strength: 30|strength: 15|qos.yaml: profiles.command_override.strength: 15 cannot take the planes from a live autopilot .allowed: > profiles.command.strength .20.."
+      "status_deadline|status_deadline_s: 0.25|status_deadline_s: 0.1|watchdog.yaml: detectors.status_deadline_s: 0.1 s is shorter than the autopilot_status topic's QoS deadline")
+  set(program_args_dive-plant "")
+  set(program_args_dive-autopilot "")
+  set(program_args_dive-watchdog "")
+  set(program_args_dive-record "--out;${CMAKE_CURRENT_BINARY_DIR}/bad_config_record;--duration-s;1")
+  set(program_args_divectl "depth;10")  # depth loads every file (status reads qos.yaml only)
+  foreach(group bad_qos_cases cross_cases)
+    foreach(case IN LISTS ${group})
+      string(REPLACE "|" ";" parts "${case}")
+      list(GET parts 0 name)
+      list(GET parts 1 find)
+      list(GET parts 2 replace)
+      list(GET parts 3 expect)
+      set(config_file qos.yaml)
+      if(name STREQUAL "status_deadline")
+        set(config_file watchdog.yaml)
+      endif()
+      foreach(program dive-plant dive-autopilot dive-watchdog dive-record divectl)
+        if(group STREQUAL "cross_cases" AND program STREQUAL "dive-record")
+          continue()  # the recorder reads qos.yaml only (checked by the single-file cases)
+        endif()
+        add_test(NAME config_bad_${name}_exits_2_${program}
+                 COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:${program}> "-DARGS=${program_args_${program}}"
+                         -DCONFIG_SRC=${PROJECT_SOURCE_DIR}/config
+                         -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/bad_config_${name}_${program} -DFILE=${config_file}
+                         "-DFIND=${find}" "-DREPLACE=${replace}" "-DEXPECT_MESSAGE=${expect}"
+                         -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_bad_config.cmake)
+        set_tests_properties(config_bad_${name}_exits_2_${program} PROPERTIES LABELS unit TIMEOUT 90)
+      endforeach()
+    endforeach()
+  endforeach()
+endif()

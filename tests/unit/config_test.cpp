@@ -5,6 +5,7 @@
 
 #include "config/config_loader.hpp"
 #include "config/environment_config.hpp"
+#include "config/watchdog_config.hpp"
 
 using dive::config::ConfigError;
 using dive::config::load_sim_config;
@@ -106,4 +107,70 @@ TEST(EnvironmentConfig, BadEntriesNameTheirKey) {
             std::string::npos);
   EXPECT_NE(environment_error("list", "gusts: {start_s: 1}\n").find("gusts"), std::string::npos);
   EXPECT_NE(environment_error("top", "wind: 3\n").find("wind"), std::string::npos);
+}
+
+// Every file reads through ParamReader, so every bad value reads "<file>: <key>: <why> (allowed: ...)".
+TEST(ParamReaderFormat, OutOfRangeNamesFileKeyValueAndAllowedRangeWithTheLine) {
+  const auto msg = error_of(write_config("format", "plant:\n  length_ft: 286.0\n  plane_limit_deg: 120\n", ""));
+  const auto file = std::filesystem::temp_directory_path() / "dive_config_test_format" / "plant.yaml";
+  EXPECT_EQ(msg, file.string() + ": plant.plane_limit_deg: 120 deg is out of range (allowed: [0.1, 90] deg) [line 3]");
+}
+
+TEST(ParamReaderFormat, UnknownKeyListsTheKnownOnes) {
+  const auto msg = error_of(write_config("unknown_list", "disturbance:\n  scael: 1\n", ""));
+  EXPECT_NE(msg.find("disturbance.scael: unknown key (allowed: filter_pole_radps, force_std_per_scale, "
+                     "moment_std_per_scale, noise_sample_time_s, scale, seed)"),
+            std::string::npos)
+      << msg;
+}
+
+namespace {
+std::string write_watchdog(const std::string& name, const std::string& text) {
+  const auto dir = std::filesystem::temp_directory_path() / ("dive_watchdog_test_" + name);
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "watchdog.yaml") << text;
+  return dir.string();
+}
+
+std::string watchdog_error(const std::string& dir) {
+  try {
+    dive::config::load_watchdog_config(dir);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+// watchdog.yaml is SI: the backup's Bryson weights in m and m/s, converted to the law's ft at load.
+TEST(WatchdogConfig, BackupWeightsInSiBecomeTheLawsFeet) {
+  const auto wd = dive::config::load_watchdog_config(DIVE_CONFIG_DIR);
+  // The shipped 0.1524 m/s and 0.6096 m are 0.5 ft/s and 2 ft (1 ft = 0.3048 m exactly).
+  EXPECT_NEAR(wd.backup.max_heave_ftps, 0.5, 1e-12);
+  EXPECT_NEAR(wd.backup.max_depth_error_ft, 2.0, 1e-12);
+  EXPECT_NEAR(wd.backup.max_pitch_rad, 3.0 * M_PI / 180.0, 1e-15);
+  EXPECT_NEAR(wd.supervisor.bumpless_max_step_rad, 2.0 * M_PI / 180.0, 1e-15);
+  const auto one_m = dive::config::load_watchdog_config(write_watchdog("si", "backup: {max_depth_error_m: 1.0}\n"));
+  EXPECT_NEAR(one_m.backup.max_depth_error_ft, 1.0 / 0.3048, 1e-12);
+}
+
+TEST(WatchdogConfig, FeetKeysAreRefusedWithTheirSiName) {
+  const auto heave = watchdog_error(write_watchdog("ftps", "backup: {max_heave_ftps: 0.5}\n"));
+  EXPECT_NE(heave.find("backup.max_heave_ftps: this key was removed: config files are in SI: use max_heave_mps"),
+            std::string::npos)
+      << heave;
+  const auto depth = watchdog_error(write_watchdog("ft", "backup: {max_depth_error_ft: 2}\n"));
+  EXPECT_NE(depth.find("use max_depth_error_m"), std::string::npos) << depth;
+  // A typo lists the keys that exist, not the removed ones.
+  const auto typo = watchdog_error(write_watchdog("typo", "backup: {max_heave_mpss: 0.1}\n"));
+  EXPECT_NE(typo.find("backup.max_heave_mpss: unknown key (allowed: design_dt_s, max_depth_error_m, max_heave_mps, "
+                      "max_pitch_deg, max_pitch_rate_degps, max_plane_deg, reference_omega_radps)"),
+            std::string::npos)
+      << typo;
+}
+
+TEST(WatchdogConfig, DefaultsWithoutAFileAreTheSupervisorsDegrees) {
+  const auto wd = dive::config::load_watchdog_config("/nonexistent/dive/config");
+  EXPECT_NEAR(wd.supervisor.max_pitch_rad, 20.0 * M_PI / 180.0, 1e-15);
+  EXPECT_NEAR(wd.backup.plane_limit_rad, 30.0 * M_PI / 180.0, 1e-15);  // plant.yaml's default plane limit
 }

@@ -33,6 +33,46 @@ TEST(Disturbance, StationaryStdMatchesTheRequestAndScales) {
   }
 }
 
+// The sea's strength must not depend on who steps it: the plant steps at 20 ms over a 10 ms hold,
+// dive-sim at 1 ms. The stationary std of Zd, Md is the configured one (3000 per 1x) at every step.
+class DisturbanceStepSize : public ::testing::TestWithParam<double> {};
+
+TEST_P(DisturbanceStepSize, StationaryStdIsIndependentOfTheStep) {
+  const double dt_s = GetParam();
+  DisturbanceParams p;
+  p.scale = 5.0;
+  p.seed = 11;
+  DisturbanceGenerator gen(p);
+  // 40000 s of sea: the 0.2 s filter time constant gives ~1e5 independent samples, so the estimate
+  // of the std is good to well under 1 %.
+  const auto n = static_cast<long>(40000.0 / dt_s);
+  double sum2_f = 0, sum2_m = 0;
+  for (long k = 0; k < n; ++k) {
+    const auto d = gen.next(dt_s);
+    sum2_f += d.force_z * d.force_z;
+    sum2_m += d.moment_m * d.moment_m;
+  }
+  const double want_f = p.scale * p.force_std_per_scale, want_m = p.scale * p.moment_std_per_scale;
+  EXPECT_NEAR(std::sqrt(sum2_f / n), want_f, 0.03 * want_f) << "dt " << dt_s << " s";
+  EXPECT_NEAR(std::sqrt(sum2_m / n), want_m, 0.03 * want_m) << "dt " << dt_s << " s";
+}
+
+INSTANTIATE_TEST_SUITE_P(PlantAndSimSteps, DisturbanceStepSize, ::testing::Values(0.001, 0.01, 0.02, 0.05));
+
+TEST(Disturbance, AStepAcrossSeveralHoldsEqualsTheSameTimeInHoldSizedSteps) {
+  // One 20 ms step over a 10 ms hold integrates exactly what two 10 ms steps do.
+  DisturbanceParams p;
+  p.scale = 1.0;
+  p.seed = 3;
+  FilteredNoise coarse(3000.0, p.filter_pole_radps, 0.01, 5), fine(3000.0, p.filter_pole_radps, 0.01, 5);
+  for (int k = 0; k < 1000; ++k) {
+    const double c = coarse.advance(0.02);
+    fine.advance(0.01);
+    const double f = fine.advance(0.01);
+    ASSERT_NEAR(c, f, 1e-9 * 3000.0) << "step " << k;
+  }
+}
+
 TEST(Disturbance, SeededAndDistinctChannels) {
   DisturbanceParams p;
   p.scale = 1.0;

@@ -120,3 +120,29 @@ TEST(ControlRate, Table3HoldsUpTo50msSamplesWith1msSubsteps) {
     expect_matches_paper(rows[0], m);
   }
 }
+
+// The vehicle's dynamics do not depend on its depth (h is a pure integrator), so Table 3's 10 ft step
+// must need the paper's planes from any depth. With the paper's fixed origin at the surface the law
+// carries the absolute depth in its estimates (from 100 m the same step saturated the bow); with the
+// origin following the vehicle (depth_origin_span_ft) the paper's figures hold at 50, 150 and 300 m.
+TEST(DepthOrigin, Table3StepFliesThePapersPlanesFromAnyDepth) {
+  const auto rows = rows_where([](const PaperRow& r) { return r.table == "3" && r.depth_ft == 10.0; });
+  ASSERT_EQ(rows.size(), 1u);
+  for (double start_m : {50.0, 150.0, 300.0}) {
+    SimConfig cfg = config_for_row(SimConfig{}, rows[0], kOptions);
+    cfg.autopilot.depth_origin_span_ft = 30.0 / 0.3048;
+    cfg.scenario.initial_depth_ft = start_m / 0.3048;
+    cfg.scenario.target_depth_ft = cfg.scenario.initial_depth_ft + 10.0;
+    const ManoeuvreMetrics m = run_scenario(cfg).metrics;
+    SCOPED_TRACE(start_m);
+    ASSERT_TRUE(m.converged);
+    EXPECT_NEAR(m.max_bow_deg, *rows[0].max_bow_deg, 0.003 * *rows[0].max_bow_deg);
+    EXPECT_NEAR(m.max_stern_deg, *rows[0].max_stern_deg, 0.003 * *rows[0].max_stern_deg);
+  }
+  // The fixed origin (the paper's reading, span 0) is what fails from depth: the guard of this test.
+  SimConfig fixed = config_for_row(SimConfig{}, rows[0], kOptions);
+  fixed.autopilot.depth_origin_span_ft = 0.0;
+  fixed.scenario.initial_depth_ft = 100.0 / 0.3048;
+  fixed.scenario.target_depth_ft = fixed.scenario.initial_depth_ft + 10.0;
+  EXPECT_GT(run_scenario(fixed).metrics.max_bow_deg, 2.0 * *rows[0].max_bow_deg);
+}

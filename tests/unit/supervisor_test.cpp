@@ -2,6 +2,8 @@
 // hysteresis and recovery.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <functional>
 
 #include "supervision/detectors.hpp"
@@ -105,8 +107,12 @@ INSTANTIATE_TEST_SUITE_P(
         FaultCase{"non-finite", [](SupervisorInputs& i) { i.autopilot_finite = false; }, Reason::NonFinite, 0.02},
         FaultCase{"tracking", [](SupervisorInputs& i) { i.model_tracking_error_m = 3.5; }, Reason::TrackingError, 2.02},
         FaultCase{"prediction", [](SupervisorInputs& i) { i.prediction_error_norm = 0.1; }, Reason::PredictionError, 2.02},
-        FaultCase{"saturation", [](SupervisorInputs& i) { i.bow_saturated = true; }, Reason::Saturation, 10.02},
-        FaultCase{"pinned", [](SupervisorInputs& i) { i.at_projection_bound = 4; }, Reason::EstimatePinned, 10.02},
+        // Saturation and pinned estimates are faults only with a loss of progress: 2.5 m off the
+        // reference model (above the 2 m progress floor, below the 3 m envelope) and not closing.
+        FaultCase{"saturation", [](SupervisorInputs& i) { i.bow_saturated = true; i.model_tracking_error_m = 2.5; },
+                  Reason::Saturation, 10.02},
+        FaultCase{"pinned", [](SupervisorInputs& i) { i.at_projection_bound = 4; i.model_tracking_error_m = -2.5; },
+                  Reason::EstimatePinned, 10.02},
         FaultCase{"pitch limit", [](SupervisorInputs& i) { i.pitch_rad = 0.4; }, Reason::OperatingLimit, 0.52},
         FaultCase{"depth limit", [](SupervisorInputs& i) { i.depth_m = 301.0; }, Reason::OperatingLimit, 0.52},
         FaultCase{"rate limit", [](SupervisorInputs& i) { i.depth_rate_mps = -2.5; }, Reason::OperatingLimit, 0.52}),
@@ -156,8 +162,131 @@ TEST(Supervisor, RecoveryWaitsForABumplessHandBack) {
   jumpy.command_gap_rad = 0.1;  // 5.7 deg > 2 deg
   auto d = run(s, t, 30.0, jumpy);
   EXPECT_EQ(d.mode, Mode::Backup);
-  d = run(s, t, 30.1, healthy());
+  // The gap is low-passed (tau 1 s): from 0.1 rad it falls below 0.035 rad after ln(0.1/0.035) = 1.05 s.
+  d = run(s, t, 30.9, healthy());
+  EXPECT_EQ(d.mode, Mode::Backup);
+  d = run(s, t, 31.2, healthy());
   EXPECT_EQ(d.mode, Mode::Nominal);
+}
+
+TEST(Supervisor, OneQuietSampleAmongPlaneWorkIsNoHandBack) {
+  // The law 5.7 deg off the applied planes except every tenth step: the old instantaneous gate handed
+  // back at the first quiet sample (a 5.7 deg bump one step later); the filtered gap stays at ~5 deg.
+  Supervisor s(params());
+  double t = 0.0;
+  SupervisorInputs dead = healthy();
+  dead.autopilot_alive = false;
+  run(s, t, 1.0, dead);
+  SupervisorInputs in = healthy();
+  for (int k = 0; t < 120.0; ++k, t += 0.02) {
+    in.command_gap_rad = k % 10 == 0 ? 0.0 : 0.1;
+    s.update(t, in);
+  }
+  EXPECT_EQ(s.mode(), Mode::Backup);
+  EXPECT_GT(s.signals().command_gap_filtered_rad, 0.08);
+}
+
+TEST(Supervisor, GapNoiseBelowTheStepHandsBackPromptly) {
+  // Planes working hard under the backup, the law following them within 1 deg each step: hand back
+  // after recovery_s (+ clear hold), not minutes later.
+  Supervisor s(params());
+  double t = 0.0;
+  SupervisorInputs dead = healthy();
+  dead.autopilot_alive = false;
+  run(s, t, 1.0, dead);
+  SupervisorInputs in = healthy();
+  double back_at = -1.0;
+  for (int k = 0; t < 60.0 && back_at < 0.0; ++k, t += 0.02) {
+    in.command_gap_rad = k % 2 == 0 ? 0.0 : 0.0175;
+    if (s.update(t, in).mode == Mode::Nominal) back_at = t;
+  }
+  ASSERT_GT(back_at, 0.0);
+  EXPECT_LT(back_at, 1.0 + 1.0 + 10.0 + 0.1);  // fault end + clear hold + recovery_s
+}
+
+TEST(ProgressMonitor, NoVerdictUntilTheWindowIsFull) {
+  ProgressMonitor m(2.0, 10.0);
+  for (double t = 0.0; t < 9.9; t += 0.02) EXPECT_FALSE(m.update(t, 5.0)) << t;
+  EXPECT_TRUE(m.update(10.0, 5.0));  // 5 m off, as far as 10 s ago: no progress
+}
+
+TEST(ProgressMonitor, ClosingOnTheModelIsProgress) {
+  // Table 2-like: the vehicle lags the model by up to 2.6 m (above the floor) and closes at 5 cm/s.
+  ProgressMonitor m(2.0, 10.0);
+  bool lost = false;
+  for (double t = 0.0; t < 60.0; t += 0.02) lost |= m.update(t, 2.6 - 0.05 * t);
+  EXPECT_FALSE(lost);
+}
+
+TEST(ProgressMonitor, GrowingOrStuckErrorAboveTheFloorIsNoProgress) {
+  ProgressMonitor growing(2.0, 10.0), stuck(2.0, 10.0), small(2.0, 10.0);
+  bool g = false, st = false, sm = false;
+  for (double t = 0.0; t <= 20.0; t += 0.02) {
+    g = growing.update(t, -(2.0 + 0.02 * t));  // sign does not matter: |h - h_model|
+    st = stuck.update(t, 2.5);
+    sm = small.update(t, 1.5 + 0.02 * t);  // growing, but at most 1.9 m: below the floor
+  }
+  EXPECT_TRUE(g);
+  EXPECT_TRUE(st);
+  EXPECT_FALSE(sm);
+  EXPECT_NEAR(growing.error_then_m(), 2.2, 0.05);  // |e| 10 s before t = 20
+  ProgressMonitor nan(2.0, 10.0);
+  EXPECT_TRUE(nan.update(0.0, std::nan("")));
+}
+
+TEST(Supervisor, HardManoeuvreInCalmWaterIsNotAFault) {
+  // Measured in calm water (tests/failover/calm_matrix_test.py, docs/soak.md): a 90 ft step keeps the
+  // bow at 30 deg for ~200 s with the vehicle at most 0.91 m behind the reference model and sigma at
+  // its bound throughout. Inject worse: 1.5 m lag growing, bow saturated, mu and sigma pinned, 300 s.
+  Supervisor s(params());
+  double t = 0.0;
+  SupervisorInputs in = healthy();
+  in.bow_saturated = true;
+  in.at_projection_bound = 4 | 16;
+  int changes = 0;
+  for (; t < 300.0; t += 0.02) {
+    in.model_tracking_error_m = -1.5 * std::min(1.0, t / 100.0);
+    changes += s.update(t, in).changed;
+  }
+  EXPECT_EQ(changes, 0);
+  EXPECT_EQ(s.mode(), Mode::Nominal);
+  // Above the floor but closing (a vehicle catching up with the model) with the planes pinned.
+  Supervisor closing(params());
+  for (t = 0.0; t < 60.0; t += 0.02) {
+    in.model_tracking_error_m = 2.9 - 0.03 * t;
+    changes += closing.update(t, in).changed;
+  }
+  EXPECT_EQ(changes, 0);
+}
+
+TEST(Supervisor, SaturatedWithTheErrorGrowingTrips) {
+  // Loss of control: bow pinned, the vehicle falling behind the model at 5 cm/s from 2 m (a 10x-sea
+  // dive leaves the model by 1.8-9.2 m). It trips on saturation before the 3 m envelope would.
+  Supervisor s(params());
+  double t = 0.0;
+  run(s, t, 20.0, healthy());
+  SupervisorInputs in = healthy();
+  in.bow_saturated = true;
+  const double t0 = t;
+  SupervisorDecision d;
+  for (; t < t0 + 19.0 && s.mode() == Mode::Nominal; t += 0.02) {
+    in.model_tracking_error_m = 2.0 + 0.05 * (t - t0);
+    d = s.update(t, in);
+  }
+  EXPECT_EQ(d.mode, Mode::Backup);
+  EXPECT_EQ(d.reason, Reason::Saturation) << d.detail;
+  EXPECT_NEAR(t - t0, 10.0, 0.1);  // the saturation hold; the error is 2.5 m, still inside the envelope
+}
+
+TEST(Supervisor, SurfaceTargetIsInsideTheOperatingLimits) {
+  // A surfacing manoeuvre ends at -0.00 m: the depth limit sits 1 m above the surface.
+  Supervisor s(params());
+  double t = 0.0;
+  SupervisorInputs in = healthy();
+  in.depth_m = -0.004;
+  EXPECT_EQ(run(s, t, 60.0, in).mode, Mode::Nominal);
+  in.depth_m = -1.2;  // broaching: still a limit
+  EXPECT_EQ(run(s, t, 61.0, in).reason, Reason::OperatingLimit);
 }
 
 TEST(Supervisor, OperatorAckRequiredWhenConfigured) {
@@ -196,23 +325,60 @@ TEST(Supervisor, RepeatedFaultsLatchBackupUntilResume) {
   EXPECT_EQ(s.update(t, resume).mode, Mode::Nominal);
 }
 
-TEST(Supervisor, LostStateGoesSafeAndOnlyAnOperatorLeavesSafe) {
-  Supervisor s(params());
+TEST(Supervisor, LostStateGoesSafeAndTheBackupDrivesOnceStatesReturn) {
+  // No vehicle state (a paused or restarting plant) is not a controller fault: SAFE holds the planes
+  // while it lasts, the backup drives once valid states are back (after the clear hold), and the
+  // autopilot gets the planes through the normal recovery path, with no operator.
+  auto p = params();
+  Supervisor s(p);
   double t = 0.0;
   run(s, t, 1.0, healthy());
   SupervisorInputs lost = healthy();
-  lost.state_age_s = 2.5;
+  lost.state_age_s = p.state_timeout_s + 0.5;
   auto d = s.update(t, lost);
   EXPECT_EQ(d.mode, Mode::Safe);
   EXPECT_EQ(d.reason, Reason::StateDeadline);
+  d = run(s, t, t + 10.0, lost);
+  EXPECT_EQ(d.mode, Mode::Safe) << "SAFE lasts as long as the states are missing";
+  d = run(s, t, t + 0.5 * p.clear_hold_s, healthy());
+  EXPECT_EQ(d.mode, Mode::Safe) << "the state must be back for the clear hold first";
+  d = run(s, t, t + p.clear_hold_s, healthy());
+  EXPECT_EQ(d.mode, Mode::Backup);
+  d = run(s, t, t + p.recovery_s + 2.0 * p.clear_hold_s, healthy());
+  EXPECT_EQ(d.mode, Mode::Nominal);
+}
+
+TEST(Supervisor, SafeForAnExceededLimitOnlyAnOperatorLeaves) {
+  auto p = params();
+  p.backup_grace_s = 5.0;
+  Supervisor s(p);
+  double t = 0.0;
+  SupervisorInputs deep = healthy();
+  deep.depth_m = p.max_depth_m + 50.0;
+  auto d = run(s, t, p.backup_grace_s + 2.0, deep);
+  ASSERT_EQ(d.mode, Mode::Safe);
   d = run(s, t, t + 60.0, healthy());
   EXPECT_EQ(d.mode, Mode::Safe);
   SupervisorInputs resume = healthy();
   resume.operator_resume = true;
-  d = s.update(t, resume);
-  EXPECT_EQ(d.mode, Mode::Backup);
-  d = run(s, t, t + 12.0, healthy());
-  EXPECT_EQ(d.mode, Mode::Nominal);
+  EXPECT_EQ(s.update(t, resume).mode, Mode::Backup);
+}
+
+TEST(Supervisor, TimeResetRestartsInBackupWithoutCountingAFault) {
+  auto p = params();
+  Supervisor s(p);
+  double t = 0.0;
+  auto d = run(s, t, p.recovery_s + 2.0 * p.clear_hold_s, healthy());
+  ASSERT_EQ(d.mode, Mode::Nominal);
+  // More resets than max_auto_recoveries within the window: none is a fault, so none latches.
+  for (int k = 0; k <= p.max_auto_recoveries + 1; ++k) {
+    d = s.restart(t, "plant restarted");
+    EXPECT_TRUE(d.changed);
+    EXPECT_EQ(d.mode, Mode::Backup);
+    EXPECT_EQ(d.reason, Reason::TimeReset);
+    d = run(s, t, t + p.recovery_s + 2.0 * p.clear_hold_s, healthy());
+    EXPECT_EQ(d.mode, Mode::Nominal) << "reset " << k;
+  }
 }
 
 TEST(Supervisor, LimitsPersistingUnderBackupGoSafe) {

@@ -3,7 +3,8 @@
 Each caller takes an exclusive flock on /tmp/dive-dds-domains/<id>.lock and keeps it until it exits
 (the kernel drops the lock with the process, so a crash never leaks an id). Tests, soaks and
 benchmarks started side by side therefore never discover each other's vehicle, which a pid-derived id
-alone could not promise. tests/dds/test_support.hpp claims ids from the same directory.
+alone could not promise. tests/dds/test_support.hpp and tools/bench-dds.sh claim ids from the same
+directory (the C++ tests cannot import this; the directory and the range are the contract).
 """
 import fcntl
 import os

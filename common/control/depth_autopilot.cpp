@@ -1,0 +1,64 @@
+#include "control/depth_autopilot.hpp"
+
+#include <cmath>
+
+#include "model/units.hpp"
+
+namespace dive::control {
+
+using model::kDegPerRad;
+using model::kRadPerDeg;
+
+Vector4 controller_state(const model::PlantState& s, double speed_ftps) {
+  const double depth_rate = s.heave_ftps * std::cos(s.pitch_rad) - speed_ftps * std::sin(s.pitch_rad);
+  return {s.depth_ft, s.pitch_rad * kDegPerRad, depth_rate, s.pitch_rate_radps * kDegPerRad};
+}
+
+model::PlaneAngles planes_from_deg(const Vector2& command_deg) {
+  return {command_deg(0) * kRadPerDeg, command_deg(1) * kRadPerDeg};
+}
+
+DepthAutopilot::DepthAutopilot(const DepthAutopilotParams& p, const Eigen::Matrix2d& design_input_deg)
+    : p_(p), law_(p.law, design_input_deg), generator_(p.command), filter_(p.filter), clock_(p.clock) {}
+
+void DepthAutopilot::set_target(double target_ft, double max_rate_ftps) {
+  target_ft_ = target_ft;
+  generator_.set_max_rate(max_rate_ftps);
+  if (last_x_) law_.move_depth_origin((*last_x_)(0), *last_x_);
+}
+
+void DepthAutopilot::initialise(const Vector4& x, const model::PlaneAngles& applied) {
+  law_.reset(x);
+  law_.set_command(Vector2(applied.bow_rad, applied.stern_rad) / kRadPerDeg);
+  generator_.reset(x(0));
+  if (!target_ft_) target_ft_ = x(0);
+}
+
+DepthAutopilot::Output DepthAutopilot::update(const Sample& sample) {
+  const Vector4 measured = controller_state(sample.state, p_.speed_ftps);
+  const SampleClock::Tick tick = clock_.observe(sample.time_s);
+  using Verdict = SampleClock::Verdict;
+  // After a reset or a gap the filter's memory is of another time: restart it at the measurement.
+  if (tick.verdict == Verdict::Reset || tick.verdict == Verdict::Gap) filter_.reset(measured);
+  const Vector4 x = filter_.update(measured, tick.dt_s);
+  double reference_ft = generator_.reference();
+  if (tick.verdict == Verdict::First || tick.verdict == Verdict::Reset) {
+    initialise(x, sample.applied);
+    reference_ft = generator_.reference();
+  } else if (tick.verdict == Verdict::Step) {
+    if (tracking_) {
+      law_.set_command(Vector2(sample.applied.bow_rad, sample.applied.stern_rad) / kRadPerDeg);
+      // h_r = h + 2 zeta h'/omega makes the reference model ask for no acceleration at the
+      // vehicle's current motion, so the law agrees with the planes it is handed.
+      generator_.reset(x(0) + 2.0 * p_.law.zeta1 * x(2) / p_.law.omega1_radps, x(2));
+    }
+    reference_ft = generator_.reference();
+    law_.update(x, Vector2(reference_ft, 0.0), tick.dt_s);
+    generator_.step(*target_ft_, tick.dt_s);
+  }
+  last_x_ = x;
+  const Vector2 command_deg = law_.status().command_deg;
+  return {tick, command_deg, planes_from_deg(command_deg), reference_ft};
+}
+
+}  // namespace dive::control

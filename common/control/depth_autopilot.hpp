@@ -1,0 +1,87 @@
+#pragma once
+// The depth autopilot as one pure object: the chain every consumer flies (dive-autopilot over DDS,
+// dive-sim's batch loop, the unit tests), so batch and DDS runs cannot drift apart:
+//   vehicle state -> controller measurement -> MeasurementFilter -> SampleClock (dt policy)
+//   -> CommandGenerator (toward the mission's target) -> L1Autopilot -> plane command and status.
+// Pure: a sample (state, its sim time, the applied planes) in, a command out; no DDS, clock or log.
+//
+// The sample clock's verdicts (control/sample_clock.hpp):
+//   First / Reset: initialise the law and generator at the measurement, start from the applied
+//                  planes (bumpless); a reset is a new vehicle time (a restarted plant), the mission stays
+//   Step:          integrate over dt; while tracking the applied planes (the watchdog's backup drives),
+//                  the law and generator follow the vehicle so that handing the planes back is bumpless
+//   Repeat / Gap:  answer with the held command, integrate nothing (a gap restarts the filter)
+#include <optional>
+
+#include "control/command_generator.hpp"
+#include "control/l1_autopilot.hpp"
+#include "control/measurement_filter.hpp"
+#include "control/sample_clock.hpp"
+#include "model/dive_plane_model.hpp"
+
+namespace dive::control {
+
+struct DepthAutopilotParams {
+  L1Params law;
+  CommandGeneratorParams command;
+  MeasurementFilterParams filter;
+  SampleClockParams clock;
+  double speed_ftps = 0.0;  // the vehicle's forward speed U (the depth rate is measured through it)
+};
+
+// Controller measurement x = (h ft, theta deg, h' ft/s, Q deg/s) from a plant state.
+Vector4 controller_state(const model::PlantState& s, double speed_ftps);
+
+class DepthAutopilot {
+ public:
+  struct Sample {
+    model::PlantState state;     // as measured (the wire's, in a service)
+    double time_s;               // the vehicle's simulated time of the sample
+    model::PlaneAngles applied;  // the planes the vehicle applies now (rad)
+  };
+  struct Output {
+    SampleClock::Tick tick;
+    Vector2 command_deg;         // saturated plane command, controller units
+    model::PlaneAngles command;  // the same in rad, as sent to the planes
+    double reference_ft;         // the reference depth the law flew this sample with
+  };
+
+  // design_input_deg: B0m, the law's design input matrix (sim::design_input_matrix).
+  DepthAutopilot(const DepthAutopilotParams& p, const Eigen::Matrix2d& design_input_deg);
+
+  // A new mission: fly toward target_ft with the reference rate limited to max_rate_ftps (0 = none).
+  // Each manoeuvre starts from a depth origin at the vehicle, as the paper's x(0) = 0
+  // (L1Autopilot::move_depth_origin says why). Before the first mission the target is "hold the
+  // first measured depth".
+  void set_target(double target_ft, double max_rate_ftps);
+  // Hand-back: while true (the backup drives) the law takes the applied planes as its command and the
+  // generator follows the vehicle; false (NOMINAL) = the law drives.
+  void track_applied(bool tracking) { tracking_ = tracking; }
+  // Forget the vehicle's time: the next sample initialises as the first (the mission stays).
+  void reset() { clock_.forget(); }
+
+  Output update(const Sample& sample);
+
+  [[nodiscard]] const L1Status& law_status() const { return law_.status(); }
+  [[nodiscard]] double reference_ft() const { return generator_.reference(); }  // for the next sample
+  [[nodiscard]] const std::optional<double>& target_ft() const { return target_ft_; }
+  [[nodiscard]] bool tracking_applied() const { return tracking_; }
+  [[nodiscard]] std::uint32_t time_resets() const { return clock_.resets(); }
+
+ private:
+  void initialise(const Vector4& x, const model::PlaneAngles& applied);
+
+  DepthAutopilotParams p_;
+  L1Autopilot law_;
+  CommandGenerator generator_;
+  MeasurementFilter filter_;
+  SampleClock clock_;
+  std::optional<double> target_ft_;  // none until a mission or the first sample (then: hold depth)
+  std::optional<Vector4> last_x_;    // the last filtered measurement
+  bool tracking_ = false;
+};
+
+// A plane command in controller degrees as the planes take it (rad).
+model::PlaneAngles planes_from_deg(const Vector2& command_deg);
+
+}  // namespace dive::control

@@ -1,0 +1,31 @@
+#include "model/world.hpp"
+
+#include "model/units.hpp"
+
+namespace dive::model {
+
+World::World(const WorldParams& p)
+    : model_(p.plant),
+      disturbance_(p.disturbance),
+      gusts_(p.gusts),
+      actuator_(p.plant.plane_limit_deg * kRadPerDeg, p.plant.plane_rate_limit_degps * kRadPerDeg),
+      sensor_(p.sensor) {
+  state_.depth_ft = p.initial_depth_ft;
+}
+
+void World::step(const PlaneAngles& command, double dt_s) {
+  const PlaneAngles applied = actuator_.apply(command, dt_s);
+  Disturbance d = disturbance_.next(dt_s);
+  if (!gusts_.empty()) {
+    const Disturbance gust = gusts_.at(time_s_);
+    d.force_z += gust.force_z;
+    d.moment_m += gust.moment_m;
+  }
+  state_ = model_.step_rk4(state_, applied, d, dt_s);
+  ++steps_;
+  // The time of step k is k * dt (not a running sum): the same as the plant publishes, so gust
+  // times do not drift by rounding over long runs at a fixed step.
+  time_s_ = static_cast<double>(steps_) * dt_s;
+}
+
+}  // namespace dive::model

@@ -1,0 +1,62 @@
+#pragma once
+// Liveness evidence for container healthchecks: a file the service loop rewrites only while it does
+// its work (publishes, receives), so a frozen (SIGSTOP), deadlocked or state-blind service goes stale
+// even though its process still exists (which is all `pgrep` could tell).
+//
+//   dive::node::Heartbeat hb(common.heartbeat_file, std::chrono::milliseconds(common.heartbeat_interval_ms));
+//   while (...) { ...; if (published) hb.beat(); }
+//   $ dive-health /tmp/dive-heartbeat --max-age-s 2     # exit 0 fresh, 1 stale/missing/garbled
+//
+// File content: one line "dive-heartbeat <wall_ns> <pid> <beats>\n", written to "<path>.tmp" and
+// renamed over <path> (atomic on POSIX), so the checker never reads a half-written file. The checker
+// judges age by the stamp inside, not the mtime, so coarse-mtime filesystems do not matter.
+#include <chrono>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace dive::node {
+
+class Heartbeat {
+ public:
+  using Clock = std::chrono::steady_clock;
+  // An empty path disables it (beat() is then a no-op): the default, so tests and hand runs need nothing.
+  explicit Heartbeat(std::string path = {}, std::chrono::milliseconds min_interval = std::chrono::milliseconds(250));
+
+  [[nodiscard]] bool enabled() const noexcept { return !path_.empty(); }
+  // Rewrites the file unless the last rewrite was less than min_interval ago (a 50 Hz loop must not
+  // do 50 renames a second). Returns true if it wrote. Never throws: a failed write is counted and
+  // logged (rate-limited); the file then goes stale, which is the right verdict.
+  bool beat();
+  bool beat(Clock::time_point now, std::int64_t wall_ns);  // the testable core
+
+  [[nodiscard]] std::uint64_t beats() const noexcept { return beats_; }
+  [[nodiscard]] std::uint64_t failures() const noexcept { return failures_; }
+  [[nodiscard]] const std::string& path() const noexcept { return path_; }
+
+ private:
+  std::string path_;
+  Clock::duration min_interval_;
+  std::optional<Clock::time_point> last_;
+  std::uint64_t beats_ = 0, failures_ = 0;
+};
+
+// Pure parts, shared by Heartbeat, the dive-health checker and the unit test.
+[[nodiscard]] bool heartbeat_due(std::optional<Heartbeat::Clock::time_point> last, Heartbeat::Clock::time_point now,
+                                 Heartbeat::Clock::duration min_interval) noexcept;
+[[nodiscard]] std::string format_heartbeat(std::int64_t wall_ns, long pid, std::uint64_t beats);
+// The wall-clock stamp in a heartbeat file's content; nullopt if it is not one.
+[[nodiscard]] std::optional<std::int64_t> parse_heartbeat(std::string_view content) noexcept;
+
+struct HeartbeatCheck {
+  bool healthy = false;
+  std::string message;  // why (age, or what is wrong with the file)
+};
+// Fresh when the stamp is at most max_age_s before now_wall_ns (and not more than max_age_s in the
+// future: a clock step must not make a dead service look healthy forever).
+[[nodiscard]] HeartbeatCheck check_heartbeat_content(std::string_view content, double max_age_s,
+                                                     std::int64_t now_wall_ns);
+[[nodiscard]] HeartbeatCheck check_heartbeat_file(const std::string& path, double max_age_s, std::int64_t now_wall_ns);
+
+}  // namespace dive::node

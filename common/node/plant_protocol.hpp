@@ -1,0 +1,87 @@
+#pragma once
+// The plant's side of the command protocol, as small pure classes (state in, verdict out, time
+// passed in; no DDS, no clock, no logging) so that dive-plant's loop is wiring and each rule is tested:
+//  - LockstepGate: in lockstep the plant advances only once the command answering the step it
+//    published has arrived (HydroplaneCommand.step == VehicleState.step); older answers do not count.
+//  - CommandTimeout: no valid command for timeout_s -> the planes go to the safe angles, until the
+//    next valid command. A plant starts timed out: before any command it holds the safe angles.
+//  - CommandSourceTracker: who drives the planes (the source_id of the last applied command) and
+//    every change of it (failover evidence: PlantStatus and the log).
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace dive::node {
+
+class LockstepGate {
+ public:
+  // The state of `step` was published: from now on only a command answering it releases the plant.
+  void published(std::uint64_t step) {
+    awaited_ = step;
+    answered_ = false;
+  }
+  // An applied command answering `command_step`; returns true when it releases the awaited step.
+  bool on_command(std::uint64_t command_step) {
+    if (command_step == awaited_) answered_ = true;
+    return answered_;
+  }
+  [[nodiscard]] bool answered() const { return answered_; }
+  [[nodiscard]] std::uint64_t awaited_step() const { return awaited_; }
+
+ private:
+  std::uint64_t awaited_ = 0;
+  bool answered_ = false;
+};
+
+class CommandTimeout {
+ public:
+  explicit CommandTimeout(double timeout_s) : timeout_s_(timeout_s) {}
+
+  // A valid command was applied at now_s (monotonic s). Returns true when it ends a timeout
+  // (commands resumed, or the first command since start).
+  bool on_command(double now_s) {
+    last_command_s_ = now_s;
+    const bool resumed = timed_out_;
+    timed_out_ = false;
+    return resumed;
+  }
+  // Judged at now_s: returns true when the command times out now (once per timeout).
+  bool check(double now_s) {
+    if (timed_out_ || !(now_s - last_command_s_ > timeout_s_)) return false;
+    timed_out_ = true;
+    ++timeouts_;
+    return true;
+  }
+  [[nodiscard]] bool timed_out() const { return timed_out_; }
+  [[nodiscard]] double age_s(double now_s) const { return now_s - last_command_s_; }
+  [[nodiscard]] std::uint64_t timeouts() const { return timeouts_; }
+
+ private:
+  double timeout_s_;
+  double last_command_s_ = 0.0;
+  bool timed_out_ = true;
+  std::uint64_t timeouts_ = 0;
+};
+
+class CommandSourceTracker {
+ public:
+  struct Change {
+    std::string previous, current;
+  };
+  // The source of an applied command; the change when it is not the source that drove until now.
+  std::optional<Change> observe(const std::string& source) {
+    if (source == source_) return std::nullopt;
+    Change change{source_, source};
+    source_ = source;
+    ++changes_;
+    return change;
+  }
+  [[nodiscard]] const std::string& source() const { return source_; }
+  [[nodiscard]] std::uint64_t changes() const { return changes_; }
+
+ private:
+  std::string source_;  // "" until the first command
+  std::uint64_t changes_ = 0;
+};
+
+}  // namespace dive::node

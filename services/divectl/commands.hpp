@@ -1,0 +1,34 @@
+#pragma once
+// divectl's subcommands, one function each: the arguments of its subcommand in, an exit code out.
+#include <string>
+
+#include "node/cli_options.hpp"
+
+namespace dive::divectl {
+
+// Exit codes: 0 ok/settled, 1 timed out, 2 usage or bad value, 3 no autopilot (or watchdog) discovered.
+inline constexpr int kOk = 0, kTimedOut = 1, kUsage = 2, kNoAutopilot = 3;
+
+struct DepthArgs {
+  double value = 0.0;      // in `unit`
+  std::string unit = "m";  // m | ft
+  bool wait = false;       // until settled (services.yaml cli: band and hold)
+  double timeout_s = 300.0;
+  bool json = false;
+};
+struct WatchArgs {
+  bool once = false;
+  bool json = false;
+  double rate_hz = 2.0;
+};
+
+// Publishes a depth reference, waits for the autopilot's acknowledgement and, with `wait`, until settled.
+int depth_command(const node::CommonOptions& o, const DepthArgs& a);
+// Prints the vehicle state (with the watchdog's mode and the plant's command source) at a rate.
+int watch_command(const node::CommonOptions& o, const WatchArgs& a);
+// One snapshot of the plant, autopilot, watchdog and plant status (JSON).
+int status_command(const node::CommonOptions& o, bool json);
+// The operator's acknowledgement that lets the watchdog leave BACKUP/SAFE.
+int resume_command(const node::CommonOptions& o);
+
+}  // namespace dive::divectl

@@ -1,0 +1,70 @@
+// divectl watch: the vehicle state at a rate, with the watchdog's mode and the plant's command source.
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "dds/shutdown.hpp"
+#include "dds/waitset.hpp"
+#include "model/units.hpp"
+#include "node/wire.hpp"
+#include "output.hpp"
+#include "session.hpp"
+
+namespace dive::divectl {
+
+using Clock = std::chrono::steady_clock;
+using model::kDegPerRad;
+
+int watch_command(const node::CommonOptions& o, const WatchArgs& a) {
+  Session s(o);
+  auto event_topic = dds::make_topic<dive_SupervisorEvent>(s.participant, s.qos);
+  dds::Reader<dive_SupervisorEvent> event_reader(s.participant, event_topic, dds::profile_for<dive_SupervisorEvent>(s.qos));
+  // Who the plant actually follows, beside who the watchdog says drives: the two must agree.
+  auto plant_status_topic = dds::make_topic<dive_PlantStatus>(s.participant, s.qos);
+  dds::Reader<dive_PlantStatus> plant_status_reader(s.participant, plant_status_topic,
+                                                    dds::profile_for<dive_PlantStatus>(s.qos));
+  dds::WaitSet ws(s.participant);
+  dds::ReadCondition ready(s.state_reader), event_ready(event_reader);
+  ws.attach(ready);
+  ws.attach(event_ready);
+  dds::ShutdownSignal shutdown(ws);
+  const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / a.rate_hz));
+  auto next = Clock::now();
+  std::string mode = "-", source = "-";
+  if (!a.json)
+    std::printf("%10s %10s %10s %10s %10s %10s %8s %8s\n", "sim_s", "depth_m", "pitch_deg", "rate_mps", "bow_deg",
+                "stern_deg", "mode", "source");
+  while (!shutdown.requested()) {
+    ws.wait(std::chrono::milliseconds(500));
+    for (const auto& e : event_reader.take()) {
+      if (node::sanitized(e.vehicle_id) != o.vehicle_id || !node::invalid_reason(e).empty()) continue;
+      mode = kModes[e.mode];
+      if (!a.json) std::printf("-- watchdog: %s (%s) %s\n", mode.c_str(), kReasons[e.reason], node::sanitized(e.detail).c_str());
+    }
+    for (const auto& p : plant_status_reader.take())
+      if (node::sanitized(p.vehicle_id) == o.vehicle_id) source = node::sanitized(p.command_source);
+    auto latest = s.state_reader.take_latest();
+    if (!latest || Clock::now() < next) continue;
+    next = Clock::now() + period;
+    const auto& st = *latest;
+    if (a.json) {
+      auto j = state_json(st);
+      j["mode"] = mode;
+      j["command_source"] = source;
+      j["stamp_ns"] = st.stamp_ns;
+      std::cout << j.dump() << std::endl;
+    } else {
+      std::printf("%10.2f %10.3f %10.4f %10.4f %10.3f %10.3f %8s %8s\n", st.sim_time_s, st.depth_m,
+                  st.pitch_rad * kDegPerRad, st.depth_rate_mps, st.bow_applied_rad * kDegPerRad,
+                  st.stern_applied_rad * kDegPerRad, mode.c_str(), source.c_str());
+    }
+    std::fflush(stdout);
+    if (a.once) return kOk;
+  }
+  return kOk;
+}
+
+
+}  // namespace dive::divectl

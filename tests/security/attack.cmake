@@ -1,0 +1,11 @@
+# Nobody else takes the planes (issue 10): an uncredentialed and an observer intruder try every attack
+# (tests/security/intruder.cpp) on the secured vehicle; attack_test.py asserts nothing moved.
+add_executable(intruder intruder.cpp)
+target_link_libraries(intruder PRIVATE dive_node nlohmann_json::nlohmann_json)
+add_test(NAME security_attack
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/attack_test.py
+                 --bin-dir ${PROJECT_BINARY_DIR}/services --config ${PROJECT_SOURCE_DIR}/config
+                 --keystore ${DIVE_TEST_KEYSTORE} --intruder $<TARGET_FILE:intruder>
+                 --keystore-tool ${DIVE_KEYSTORE_TOOL})
+set_tests_properties(security_attack PROPERTIES TIMEOUT 400 LABELS "security;failover" RUN_SERIAL TRUE
+                     FIXTURES_REQUIRED keystore ENVIRONMENT "DIVE_KEYSTORE=${DIVE_TEST_KEYSTORE}")

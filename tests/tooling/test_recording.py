@@ -1,0 +1,76 @@
+"""A run's figures from its recording: RSS slope, mode timeline, settled error, plane rates, counters."""
+import math
+
+import pytest
+
+from dive import recording as rec
+
+
+def usage(t_s, rss_mib):
+    return {"wall_s": t_s, "sim_s": 10 * t_s, "dive-plant": {"rss_mib": rss_mib, "cpu_s": 0.0}}
+
+
+def test_rss_slope_is_mib_per_hour_after_the_warm_up():
+    # Start-up growth (100 -> 150 MiB in the first quarter) is excluded; then 1 MiB per 1800 s.
+    samples = [usage(t, 100 + t / 10 if t < 500 else 150 + (t - 500) / 1800) for t in range(0, 3601, 100)]
+    got = rec.rss_growth(samples, "wall_s")
+    assert got["dive-plant"] == pytest.approx(2.0, abs=1e-3)
+    # The same samples on the simulated clock (10x): 0.2 MiB per simulated hour.
+    assert rec.rss_growth(samples, "sim_s")["dive-plant"] == pytest.approx(0.2, abs=1e-3)
+
+
+def test_rss_slope_of_a_flat_process_is_zero_and_short_runs_give_nothing():
+    assert rec.rss_growth([usage(t, 80.0) for t in range(0, 1000, 100)])["dive-plant"] == 0.0
+    assert rec.rss_growth([usage(t, 80.0) for t in range(3)]) == {}
+
+
+def test_a_process_missing_from_samples_is_skipped():
+    samples = [{"wall_s": t, "sim_s": t, "dive-plant": None} for t in range(10)]
+    assert rec.rss_growth(samples) == {}
+
+
+def test_time_in_mode_and_fallback_entries():
+    timeline = [(5.0, "NOMINAL", "RECOVERED", ""), (100.0, "BACKUP", "TRACKING_ERROR", "3.1 m"),
+                (130.0, "NOMINAL", "RECOVERED", ""), (200.0, "SAFE", "STATE_DEADLINE", "")]
+    modes, entries, final = rec.time_in_mode(timeline, 10.0, 250.0)
+    assert modes == {"NOMINAL": pytest.approx(160.0), "BACKUP": pytest.approx(30.0), "SAFE": pytest.approx(50.0)}
+    assert entries == [{"sim_time_s": 90.0, "reason": "TRACKING_ERROR", "detail": "3.1 m"}]
+    assert final == "SAFE"
+
+
+def test_an_event_before_t0_sets_the_starting_mode():
+    modes, entries, final = rec.time_in_mode([(1.0, "BACKUP", "NONE", "")], 10.0, 20.0)
+    assert modes["BACKUP"] == pytest.approx(10.0) and modes["NOMINAL"] == 0.0 and final == "BACKUP"
+
+
+def test_settled_error_counts_only_after_the_settling_time():
+    sim = [0, 100, 199, 200, 250, 300, 450]
+    depth = [0, 19.2, 19.0, 19.5, 20.2, 5, 9.9]
+    schedule = [(0.0, 20.0), (300.0, 10.0)]
+    # 200 s after the first command: 19.5 (0.5), 20.2 (0.2); the second command's error counts from 500 s.
+    assert rec.worst_settled_error(sim, depth, schedule, 200.0) == pytest.approx(0.5)
+    assert rec.worst_settled_error(sim, depth, schedule, 100.0) == pytest.approx(1.0)  # 19.0 at 199 s
+
+
+def test_rms_rate_of_a_constant_rate_plane():
+    sim = [0.1 * k for k in range(11)]
+    angle = [math.radians(2.0) * t for t in sim]  # 2 deg/s
+    assert rec.rms_rate_degps(sim, angle) == pytest.approx(2.0, abs=1e-3)
+    assert rec.rms_rate_degps([1.0, 1.0], [0.0, 1.0]) == 0.0  # time did not advance: no rate
+
+
+def test_plant_counters_sum_the_last_row_of_each_writer():
+    zero = {k: "0" for k in rec.PLANT_COUNTERS}
+    rows = [dict(zero, writer="a", overruns="1"), dict(zero, writer="a", overruns="4"),
+            dict(zero, writer="b", overruns="2", commands_applied="7")]
+    got = rec.last_counters(rows)
+    assert got["overruns"] == 6 and got["commands_applied"] == 7
+    assert rec.last_counters([]) is None
+
+
+def test_fault_time_is_the_recorded_vehicle_time_at_injection():
+    recv_ns = [1000, 2000, 3000]
+    sim_s = [50.0, 50.02, 50.04]
+    faults = [{"target": "dive-autopilot", "sim_time_s": 37.0, "wall_ns": 1500}]
+    got = rec.fault_times_from_recording(faults, recv_ns, sim_s, 10.0)
+    assert got == [{"target": "dive-autopilot", "sim_time_s": 40.02, "watch_sim_time_s": 37.0}]

@@ -1,0 +1,153 @@
+// DepthAutopilot: the chain measurement -> filter -> sample clock -> generator -> L1 that
+// dive-autopilot and dive-sim both fly. One test per rule of the chain; the flight itself against the
+// paper's tables is paper_tables_test (run_scenario flies this class).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "control/depth_autopilot.hpp"
+#include "model/dive_plane_model.hpp"
+#include "model/units.hpp"
+#include "sim/closed_loop.hpp"
+
+using dive::control::DepthAutopilot;
+using dive::control::Vector2;
+using dive::model::kRadPerDeg;
+using dive::model::PlaneAngles;
+using dive::model::PlantState;
+using V = dive::control::SampleClock::Verdict;
+
+namespace {
+constexpr double kStepS = 0.02;  // the plant's 50 Hz step
+
+DepthAutopilot make_autopilot(const dive::sim::SimConfig& cfg = {}) {
+  const dive::model::DivePlaneModel plant(cfg.plant);
+  return DepthAutopilot(dive::sim::depth_autopilot_params(cfg, {}),
+                        dive::sim::design_input_matrix(plant, cfg.scenario.uncertainty_au));
+}
+
+PlantState at_depth(double depth_ft) {
+  PlantState s;
+  s.depth_ft = depth_ft;
+  return s;
+}
+}  // namespace
+
+// At rest on its own depth with no mission, the law asks for nothing.
+TEST(DepthAutopilot, AllZeroCase) {
+  auto ap = make_autopilot();
+  for (int k = 0; k < 500; ++k) {
+    const auto out = ap.update({PlantState{}, k * kStepS, PlaneAngles{}});
+    EXPECT_EQ(out.tick.verdict, k == 0 ? V::First : V::Step);
+    EXPECT_NEAR(out.command_deg(0), 0.0, 1e-12);
+    EXPECT_NEAR(out.command_deg(1), 0.0, 1e-12);
+    EXPECT_NEAR(out.reference_ft, 0.0, 1e-12);
+  }
+  ASSERT_TRUE(ap.target_ft());
+  EXPECT_EQ(*ap.target_ft(), 0.0);
+}
+
+// The first sample initialises at the vehicle: the command is the planes it applies (bumpless),
+// and without a mission the target is the depth it is at.
+TEST(DepthAutopilot, FirstSampleStartsFromTheAppliedPlanesAndHoldsDepth) {
+  auto ap = make_autopilot();
+  const PlaneAngles applied{5.0 * kRadPerDeg, -2.0 * kRadPerDeg};
+  const auto out = ap.update({at_depth(42.0), 7.0, applied});
+  EXPECT_EQ(out.tick.verdict, V::First);
+  EXPECT_NEAR(out.command_deg(0), 5.0, 1e-12);
+  EXPECT_NEAR(out.command_deg(1), -2.0, 1e-12);
+  EXPECT_NEAR(out.command.bow_rad, applied.bow_rad, 1e-15);
+  EXPECT_EQ(out.reference_ft, 42.0);
+  ASSERT_TRUE(ap.target_ft());
+  EXPECT_EQ(*ap.target_ft(), 42.0);
+}
+
+// A mission set before the first sample is kept (not replaced by "hold depth").
+TEST(DepthAutopilot, MissionBeforeTheFirstSampleIsKept) {
+  auto ap = make_autopilot();
+  ap.set_target(10.0, 0.0);
+  ap.update({PlantState{}, 0.0, PlaneAngles{}});
+  EXPECT_EQ(*ap.target_ft(), 10.0);
+  // The generator's 4th-order reference leaves 0 toward the mission's 10 ft.
+  for (int k = 1; k <= 500; ++k) ap.update({PlantState{}, k * kStepS, PlaneAngles{}});
+  EXPECT_GT(ap.reference_ft(), 0.0);
+  EXPECT_LT(ap.reference_ft(), 10.0);
+}
+
+// A repeated sample (a lockstep republish) is answered with the held command; nothing integrates.
+TEST(DepthAutopilot, RepeatAnswersTheHeldCommand) {
+  auto ap = make_autopilot();
+  ap.set_target(10.0, 0.0);
+  for (int k = 0; k <= 100; ++k) ap.update({PlantState{}, k * kStepS, PlaneAngles{}});
+  const Vector2 held = ap.law_status().command_deg;
+  const double reference = ap.reference_ft();
+  const auto out = ap.update({PlantState{}, 100 * kStepS, PlaneAngles{}});
+  EXPECT_EQ(out.tick.verdict, V::Repeat);
+  EXPECT_EQ(out.command_deg, held);
+  EXPECT_EQ(ap.reference_ft(), reference);
+}
+
+// A gap longer than max_dt_s is not integrated over: the held command answers it.
+TEST(DepthAutopilot, GapIsNotIntegrated) {
+  auto ap = make_autopilot();
+  ap.set_target(10.0, 0.0);
+  for (int k = 0; k <= 100; ++k) ap.update({PlantState{}, k * kStepS, PlaneAngles{}});
+  const Vector2 held = ap.law_status().command_deg;
+  const double reference = ap.reference_ft();
+  const auto out = ap.update({PlantState{}, 100 * kStepS + 5.0, PlaneAngles{}});
+  EXPECT_EQ(out.tick.verdict, V::Gap);
+  EXPECT_EQ(out.command_deg, held);
+  EXPECT_EQ(ap.reference_ft(), reference);
+}
+
+// Vehicle time going back (a restarted plant) re-initialises at the vehicle; the mission stays.
+TEST(DepthAutopilot, TimeResetReinitialisesAndKeepsTheMission) {
+  auto ap = make_autopilot();
+  ap.set_target(10.0, 0.0);
+  for (int k = 0; k <= 100; ++k) ap.update({PlantState{}, k * kStepS, PlaneAngles{}});
+  const PlaneAngles applied{1.0 * kRadPerDeg, 0.5 * kRadPerDeg};
+  const auto out = ap.update({at_depth(3.0), 0.0, applied});
+  EXPECT_EQ(out.tick.verdict, V::Reset);
+  EXPECT_EQ(ap.time_resets(), 1u);
+  EXPECT_NEAR(out.command_deg(0), 1.0, 1e-12);
+  EXPECT_NEAR(out.command_deg(1), 0.5, 1e-12);
+  EXPECT_EQ(out.reference_ft, 3.0);
+  EXPECT_EQ(*ap.target_ft(), 10.0);
+}
+
+// While the backup drives, the generator restarts every sample at h + 2 zeta h'/omega (no asked
+// acceleration at the vehicle's motion); the law starts each step from the applied planes
+// (L1Autopilot::set_command, tested in l1_autopilot_test).
+TEST(DepthAutopilot, TrackingTheBackupFollowsTheVehicle) {
+  auto ap = make_autopilot();
+  ap.set_target(10.0, 0.0);
+  PlantState s = at_depth(20.0);
+  s.heave_ftps = 0.5;  // level pitch: depth rate = heave
+  ap.update({s, 0.0, PlaneAngles{}});
+  ap.track_applied(true);
+  const PlaneAngles applied{4.0 * kRadPerDeg, -1.0 * kRadPerDeg};
+  const auto out = ap.update({s, kStepS, applied});
+  const dive::control::L1Params law;  // zeta1 = 1, omega1 = 0.1 rad/s
+  EXPECT_EQ(out.tick.verdict, V::Step);
+  EXPECT_NEAR(out.reference_ft, 20.0 + 2.0 * law.zeta1 * 0.5 / law.omega1_radps, 1e-12);
+  EXPECT_TRUE(ap.tracking_applied());
+}
+
+// reset(): the next sample initialises as the first, whatever its time.
+TEST(DepthAutopilot, ResetMakesTheNextSampleFirst) {
+  auto ap = make_autopilot();
+  ap.update({PlantState{}, 0.0, PlaneAngles{}});
+  ap.update({PlantState{}, kStepS, PlaneAngles{}});
+  ap.reset();
+  EXPECT_EQ(ap.update({PlantState{}, 2 * kStepS, PlaneAngles{}}).tick.verdict, V::First);
+}
+
+// The measurement the law sees: depth rate h' = w cos(theta) - U sin(theta), angles in degrees.
+TEST(DepthAutopilot, ControllerStateFromThePlantState) {
+  PlantState s{1.0, 0.1, 0.02, 30.0};
+  const auto x = dive::control::controller_state(s, 8.43);
+  EXPECT_DOUBLE_EQ(x(0), 30.0);
+  EXPECT_NEAR(x(1), 0.1 * 180.0 / M_PI, 1e-12);
+  EXPECT_NEAR(x(2), std::cos(0.1) - 8.43 * std::sin(0.1), 1e-12);
+  EXPECT_NEAR(x(3), 0.02 * 180.0 / M_PI, 1e-12);
+}

@@ -1,0 +1,110 @@
+#!/usr/bin/env bash
+# The cost of DDS Security (issue 10), secure against plain, in one run on this machine. Not a timed
+# test: prints figures and exits 0 whether or not the target is met (non-zero only when something
+# could not be run). Builds nothing: expects `cmake --build --preset default`.
+#
+#   tools/bench-security.sh
+#   RUNS=3 SAMPLES=3000 RATE_HZ=100 SYSTEM_S=20 tools/bench-security.sh   # the defaults
+#
+# Each run, plain then secure (interleaved, so drift in the machine's load hits both alike):
+# 1. state->command latency: dive-autopilot + bench/dds_loop_latency playing the plant (enclave
+#    `plant`) at RATE_HZ for SAMPLES states; p50/p99, and the CPU time the autopilot used per sample.
+# 2. the whole vehicle in real time for SYSTEM_S wall seconds (dive-plant, dive-autopilot,
+#    dive-watchdog, dive-record, each with its own enclave): CPU % of each service from /proc.
+# Secure = a fresh keystore from tools/dive-keystore, governance as shipped (discovery and every
+# dive topic encrypted). Plain = DIVE_INSECURE=1.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$root"
+
+RUNS="${RUNS:-3}"
+SAMPLES="${SAMPLES:-3000}"
+RATE_HZ="${RATE_HZ:-100}"
+SYSTEM_S="${SYSTEM_S:-20}"
+B="$root/build/default"
+svc="$B/services"
+latency="$B/bench/dds_loop_latency"
+for exe in "$svc/dive-plant/dive-plant" "$svc/dive-autopilot/dive-autopilot" "$svc/dive-watchdog/dive-watchdog" \
+           "$svc/dive-record/dive-record" "$latency"; do
+  [[ -x "$exe" ]] || { echo "bench-security: $exe not built (cmake --build --preset default)" >&2; exit 2; }
+done
+
+export CYCLONEDDS_URI="file://$root/config/cyclonedds.xml" DIVE_DDS_AUTODETERMINE=false DIVE_DDS_INTERFACE=lo
+export DIVE_CONFIG="$root/config" DIVE_LOG_LEVEL=warn
+source "$root/tools/dive/bench.sh"  # the same flock directory as tools/dive/domain.py
+claim_domains 1 || { echo "bench-security: no free DDS domain id in ${DIVE_DOMAIN_LOCK_DIR:-/tmp/dive-dds-domains}" >&2; exit 2; }
+export DIVE_DOMAIN="${DIVE_CLAIMED_DOMAINS[0]}"
+
+bench_processes  # $tmp, $pids: cleaned up on exit (tools/dive/bench.sh)
+ks="$tmp/keystore"
+bash tools/dive-keystore init "$ks" >/dev/null
+ticks=$(getconf CLK_TCK)
+cpu_ticks() { awk '{print $14 + $15}' "/proc/$1/stat"; }  # utime + stime of a live process
+
+# mode_env MODE ENCLAVE: the environment a process of that mode runs with.
+mode_env() {
+  if [[ $1 == plain ]]; then echo "DIVE_INSECURE=1"; else echo "DIVE_KEYSTORE=$ks DIVE_ENCLAVE=$2"; fi
+}
+
+echo "== machine: $(nproc) vCPU $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(. /etc/os-release && echo "$PRETTY_NAME"), load $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "== commit $(git rev-parse --short HEAD 2>/dev/null || echo unknown), domain $domain, $RUNS runs"
+results="$tmp/results.jsonl"
+for ((run = 1; run <= RUNS; run++)); do
+  for mode in plain secure; do
+    # 1. latency
+    env $(mode_env $mode autopilot) "$svc/dive-autopilot/dive-autopilot" >"$tmp/ap.log" 2>&1 &
+    ap=$!; pids+=("$ap")
+    rc=0
+    env $(mode_env $mode plant) "$latency" --rate-hz "$RATE_HZ" --samples "$SAMPLES" --discovery-timeout-s 30 \
+      >"$tmp/lat.out" 2>"$tmp/lat.err" || rc=$?
+    ap_ticks=$(cpu_ticks "$ap")
+    stop "$ap"
+    if [[ $rc -ne 0 && $rc -ne 1 ]]; then
+      echo "bench-security: dds_loop_latency ($mode) failed rc $rc" >&2; cat "$tmp/lat.err" "$tmp/ap.log" >&2; exit 1
+    fi
+    lat=$(grep '^{' "$tmp/lat.out")
+    # 2. the whole vehicle, real time
+    declare -A spids=()
+    for s in plant autopilot watchdog record; do
+      enclave=$s; [[ $s == record ]] && enclave=recorder
+      extra=(); [[ $s == record ]] && extra=(--out "$tmp/rec-$mode-$run")
+      env $(mode_env $mode $enclave) "$svc/dive-$s/dive-$s" "${extra[@]}" >"$tmp/$s.log" 2>&1 &
+      spids[$s]=$!; pids+=("$!")
+    done
+    t0=$(date +%s.%N); declare -A c0=()
+    for s in "${!spids[@]}"; do c0[$s]=$(cpu_ticks "${spids[$s]}"); done
+    # Wall time is the measurement window here, not a synchronisation: the services run meanwhile.
+    sleep "$SYSTEM_S"
+    t1=$(date +%s.%N); cpu_json="{"
+    for s in plant autopilot watchdog record; do
+      c1=$(cpu_ticks "${spids[$s]}")
+      cpu_json+="\"$s\": $(python3 -c "print(round(100.0 * ($c1 - ${c0[$s]}) / $ticks / ($t1 - $t0), 2))"),"
+    done
+    cpu_json="${cpu_json%,}}"
+    for s in "${!spids[@]}"; do stop "${spids[$s]}"; done
+    unset spids c0
+    echo "{\"run\": $run, \"mode\": \"$mode\", \"latency\": $lat, \"autopilot_cpu_us_per_sample\": $(python3 -c "print(round(1e6 * $ap_ticks / $ticks / ($SAMPLES), 1))"), \"cpu_percent\": $cpu_json}" >>"$results"
+    echo "run $run $mode: $(grep -v '^{' "$tmp/lat.out" | head -1)"
+    echo "              CPU %: $cpu_json"
+  done
+done
+
+python3 - "$results" <<'EOF'
+import json, statistics, sys
+rows = [json.loads(l) for l in open(sys.argv[1])]
+def stats(xs):
+    return f"{min(xs):.1f} | {statistics.median(xs):.1f} | {max(xs):.1f}"
+by = {m: [r for r in rows if r["mode"] == m] for m in ("plain", "secure")}
+print("\n| metric | plain min | median | max | secure min | median | max |")
+print("|---|---|---|---|---|---|---|")
+for key, label in (("p50", "state->command p50 (us)"), ("p99", "state->command p99 (us)")):
+    print(f"| {label} | {stats([r['latency']['latency_us'][key] for r in by['plain']])} | {stats([r['latency']['latency_us'][key] for r in by['secure']])} |")
+print(f"| autopilot CPU per sample (us) | {stats([r['autopilot_cpu_us_per_sample'] for r in by['plain']])} | "
+      f"{stats([r['autopilot_cpu_us_per_sample'] for r in by['secure']])} |")
+for s in ("plant", "autopilot", "watchdog", "record"):
+    print(f"| CPU % dive-{s}, whole vehicle real time | {stats([r['cpu_percent'][s] for r in by['plain']])} | "
+          f"{stats([r['cpu_percent'][s] for r in by['secure']])} |")
+ratio = statistics.median(r["latency"]["latency_us"]["p50"] for r in by["secure"]) / statistics.median(
+    r["latency"]["latency_us"]["p50"] for r in by["plain"])
+print(f"\nratio secure/plain p50 (medians): {ratio:.2f}x (target <= 1.5x: {'met' if ratio <= 1.5 else 'MISSED'})")
+EOF

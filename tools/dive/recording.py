@@ -1,0 +1,181 @@
+"""A soak run's figures from dive-record's recording (CSV per topic + record_summary.json) and from
+/proc: the mode timeline, time in mode, fallback entries, settled error, plane activity, the plant's
+own counters (PlantStatus), RSS growth. The plant's counters are structured data (plant_status.csv),
+never log lines."""
+import bisect
+import csv
+import json
+import math
+import os
+
+from .names import MODES, REASONS
+
+STATE_COLUMNS = ("recv_ns", "step", "sim_time_s", "depth_m", "pitch_rad", "heave_velocity_mps", "pitch_rate_radps",
+                 "bow_applied_rad", "stern_applied_rad")
+STATUS_COLUMNS = ("step", "reference_depth_m", "omega1", "omega2", "mu1", "mu2", "sigma1", "sigma2")
+PLANT_COUNTERS = ("overruns", "commands_applied", "commands_rejected", "command_timeouts", "state_write_timeouts",
+                  "state_write_errors", "states_published", "sensor_dropped", "command_source_changes")
+# A fallback entry means the autopilot failed: these reasons say it did not converge.
+NON_CONVERGENCE_REASONS = {"TRACKING_ERROR", "PREDICTION_ERROR", "SATURATION", "ESTIMATE_PINNED"}
+DEADLINE_REASONS = {"COMMAND_DEADLINE", "LIVELINESS_LOST"}
+
+
+def read_csv(path, columns=None):
+    """Rows as dicts; with columns, only those (a 24-hour recording has 4.3 million rows per topic)."""
+    with open(path) as f:
+        rows = csv.DictReader(f)
+        if columns is None:
+            return list(rows)
+        return [{c: r[c] for c in columns} for r in rows]
+
+
+def proc_usage(pid):
+    """CPU seconds (user+system) and RSS in MiB of a process, from /proc."""
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            fields = f.read().rsplit(")", 1)[1].split()
+        cpu = (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+        with open(f"/proc/{pid}/status") as f:
+            rss = next(int(line.split()[1]) for line in f if line.startswith("VmRSS:")) / 1024.0
+        return {"cpu_s": round(cpu, 3), "rss_mib": round(rss, 2)}
+    except (OSError, StopIteration):
+        return None
+
+
+def last_counters(rows):
+    """The plant's counters summed over plant processes, each from its last PlantStatus row (a restarted
+    plant is a new writer whose counters start at 0); None without rows."""
+    last = {}
+    for r in rows:
+        last[r["writer"]] = r
+    if not last:
+        return None
+    return {k: sum(int(r[k]) for r in last.values()) for k in PLANT_COUNTERS}
+
+
+def plant_counters(rec):
+    """The plant's own counters from the recorded PlantStatus (dive/plant_status, published every
+    plant.status_period_s and once more as the plant stops; the recorder is stopped after it). None if
+    the recording has no plant status."""
+    path = os.path.join(rec, "plant_status.csv")
+    if not os.path.exists(path):
+        return None
+    return last_counters(read_csv(path, ("writer",) + PLANT_COUNTERS))
+
+
+def fault_times_from_recording(faults, recv_ns, sim_s, t0):
+    """Each fault's simulated time as the vehicle's time at the wall instant it was injected, from the
+    recording (the first state the recorder received after it), the same clock the fallback entries are
+    read on. The progress sample that triggered the injection is divectl's 20 Hz watch: in lockstep at
+    ~65x it lags the vehicle by up to ~3 s of simulated time, which made a 0.1 s detection read 1.3 s."""
+    out = []
+    for f in faults:
+        f = dict(f)
+        wall_ns = f.pop("wall_ns", None)
+        if wall_ns is not None and recv_ns:
+            i = min(bisect.bisect_left(recv_ns, wall_ns), len(recv_ns) - 1)
+            f["watch_sim_time_s"] = f["sim_time_s"]
+            f["sim_time_s"] = round(sim_s[i] - t0, 2)
+        out.append(f)
+    return out
+
+
+def mode_timeline(events, recv_ns, sim_s):
+    """Supervisor events (recorded rows) as (sim time, mode, reason, detail), each event placed at the
+    vehicle's time when the recorder received it; names from the IDL."""
+    def sim_at(ns):
+        return sim_s[min(bisect.bisect_left(recv_ns, ns), len(sim_s) - 1)]
+    return [(sim_at(int(e["recv_ns"])), MODES[int(e["mode"])], REASONS[int(e["reason"])], e["detail"]) for e in events]
+
+
+def time_in_mode(timeline, t0, end):
+    """(seconds per mode over [t0, end], fallback entries NOMINAL -> BACKUP with a reason, final mode)."""
+    mode_time, entries = {m: 0.0 for m in MODES}, []
+    cur, cur_t = "NOMINAL", t0
+    for t, m, reason, detail in timeline:
+        if t < t0:
+            cur = m
+            continue
+        mode_time[cur] += t - cur_t
+        if m == "BACKUP" and cur == "NOMINAL" and reason != "NONE":
+            entries.append({"sim_time_s": round(t - t0, 2), "reason": reason, "detail": detail})
+        cur, cur_t = m, t
+    mode_time[cur] += end - cur_t
+    return mode_time, entries, cur
+
+
+def worst_settled_error(sim_s, depth_m, schedule, settle_after_s):
+    """Largest |depth - target| at least settle_after_s after each command (schedule: (time, target))."""
+    targets = [t for t, _ in schedule]
+    worst = 0.0
+    for t, d in zip(sim_s, depth_m):
+        i = bisect.bisect_right(targets, t) - 1
+        if i >= 0 and t - targets[i] >= settle_after_s:
+            worst = max(worst, abs(d - schedule[i][1]))
+    return worst
+
+
+def rms_rate_degps(sim_s, angle_rad):
+    """RMS of the angle's rate between samples (deg/s); samples whose time does not advance are skipped."""
+    sq, n = 0.0, 0
+    for a, b, ta, tb in zip(angle_rad, angle_rad[1:], sim_s, sim_s[1:]):
+        if tb > ta:
+            sq += (math.degrees(b - a) / (tb - ta)) ** 2
+            n += 1
+    return round(math.sqrt(sq / n), 3) if n else 0.0
+
+
+def analyse(run_dir, profile, t0, end, schedule):
+    """The run's figures (summary dict) and the rows the plots need (states, status, timeline)."""
+    rec = os.path.join(run_dir, "recording")
+    states = [r for r in read_csv(os.path.join(rec, "vehicle_state.csv"), STATE_COLUMNS) if t0 <= float(r["sim_time_s"]) <= end]
+    status = read_csv(os.path.join(rec, "autopilot_status.csv"), STATUS_COLUMNS)
+    events = read_csv(os.path.join(rec, "supervisor_event.csv"))
+    with open(os.path.join(rec, "record_summary.json")) as f:
+        record = json.load(f)
+    recv = [int(r["recv_ns"]) for r in states]
+    sim = [float(r["sim_time_s"]) for r in states]
+    timeline = mode_timeline(events, recv, sim)
+    mode_time, entries, final_mode = time_in_mode(timeline, t0, end)
+    settle = profile.get("pass", {}).get("settle_after_s", 200.0)
+    depth = [float(r["depth_m"]) for r in states]
+    pitch = [abs(math.degrees(float(r["pitch_rad"]))) for r in states]
+    reliable = [x for x in record if x["topic"] != "dive/hydroplane_command"]
+    plant = plant_counters(rec)
+    # Plane activity: RMS rate of each applied plane (actuator wear; chatter shows here, not in depth).
+    plane_rms = {key.split("_")[0]: rms_rate_degps(sim, [float(r[key]) for r in states])
+                 for key in ("bow_applied_rad", "stern_applied_rad")}
+    return {
+        "samples": len(states), "simulated_s": round(end - t0, 1),
+        "max_settled_error_m": round(worst_settled_error(sim, depth, schedule, settle), 4),
+        "max_pitch_deg": round(max(pitch), 4),
+        "plane_rate_rms_degps": plane_rms,
+        "min_depth_m": round(min(depth), 3), "max_depth_m": round(max(depth), 3),
+        "finite": all(math.isfinite(v) for v in depth + pitch),
+        "time_in_mode_s": {m: round(v, 1) for m, v in mode_time.items()},
+        "backup_fraction": round((mode_time["BACKUP"] + mode_time["SAFE"]) / max(end - t0, 1e-9), 4),
+        "fallback_entries": entries, "final_mode": final_mode,
+        "missed_deadlines": sum(1 for e in entries if e["reason"] in DEADLINE_REASONS),
+        "plant_overruns": plant["overruns"] if plant else "?",
+        "plant_counters": plant,
+        "lost_samples_reliable_topics": sum(x["lost"] for x in reliable),
+        "recording": record,
+    }, states, status, timeline
+
+
+def rss_growth(samples, clock="wall_s", warmup_fraction=0.25):
+    """Least-squares slope of each service's RSS in MiB per hour of `clock` (wall_s or sim_s), after
+    the first warmup_fraction of the run (allocator pools and Cyclone's caches fill at start-up)."""
+    if len(samples) < 4:
+        return {}
+    t_end = samples[-1][clock]
+    out = {}
+    for name in (k for k in samples[0] if k not in ("wall_s", "sim_s")):
+        pts = [(s[clock], s[name]["rss_mib"]) for s in samples if s.get(name) and s[clock] >= warmup_fraction * t_end]
+        if len(pts) < 3:
+            continue
+        mt, mr = sum(t for t, _ in pts) / len(pts), sum(r for _, r in pts) / len(pts)
+        var = sum((t - mt) ** 2 for t, _ in pts)
+        if var > 0:
+            out[name] = round(3600.0 * sum((t - mt) * (r - mr) for t, r in pts) / var, 3)
+    return out
