@@ -10,6 +10,8 @@ if(TARGET dive-watchdog)
     set_tests_properties(failover_${case} PROPERTIES TIMEOUT 400 LABELS failover RUN_SERIAL TRUE
                       FIXTURES_REQUIRED keystore ENVIRONMENT "${DIVE_TEST_SECURITY_ENV}")
   endforeach()
+  # Up to eight 24 s dives (wall, at x5) before the take-over, then 150 s of simulated time under it.
+  set_tests_properties(failover_disturbance_10x PROPERTIES TIMEOUT 600)
 endif()
 
 # Every service restartable (issue 9): kill -9 + restart and SIGSTOP + SIGCONT of each service, in

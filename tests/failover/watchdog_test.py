@@ -117,15 +117,28 @@ def freeze_and_thaw(a):
 
 def disturbance_10x(a):
     # Paper Table 5: at 10x the L1 loop is not controlled. Start deep so the waves cannot lift the
-    # vehicle through the surface limit, command 30 ft deeper. The sea is random: over seeds 1-6 this
-    # dive left the reference-model response by 2.5-9.2 m (tools/envelope-margin.py, docs/soak.md);
-    # seed 2 is the 9.2 m one, so the test shows the catch, not a coin toss at the 3 m envelope.
-    start_m = 20.0
+    # vehicle through the surface limit, and dive 30 ft up and down until the watchdog takes over. At the
+    # honest 10x sea (issue 9) one dive is not enough evidence: the calm-matrix sea legs fell back on 3 of
+    # 4 dives and one CI run flew a whole seed-2 dive NOMINAL (docs/soak.md, "Honest seas"), because where
+    # in the sea the command lands decides the dive, and in realtime that is wall-clock timing. The hour
+    # soak at 10x falls back several times an hour, so up to max_dives dives, each held for dive_hold_s of
+    # simulated time, must see a take-over (about 0.25^8 odds against, if dives were independent).
+    start_m, dive_m, max_dives, dive_hold_s = 20.0, 30 * FT, 8, 120.0
     v = Vehicle(a.bin_dir, a.config, ["--disturbance", "10", "--seed", "2", "--initial-depth-m", str(start_m)])
     try:
         v.wait_mode("NOMINAL", 60)
-        assert v.divectl("depth", str(start_m + 30 * FT)).returncode == 0
-        v.wait_mode("BACKUP", 120)
+        for dive in range(max_dives):
+            target_m = start_m + dive_m if dive % 2 == 0 else start_m
+            assert v.divectl("depth", f"{target_m:.4f}").returncode == 0
+            t_hold_end = v.latest["sim_time_s"] + dive_hold_s
+            # 120 s of simulated time is 24 s of wall time at x5; 60 s of wall time leaves room for load.
+            last = v.wait_for(lambda s: s.get("mode") != "NOMINAL" or s["sim_time_s"] >= t_hold_end, 60,
+                              f"dive {dive + 1} held or a take-over")
+            state = last[1]
+            print(f"10x: dive {dive + 1} to {target_m:.2f} m: mode {state['mode']} at sim {state['sim_time_s']:.1f} s")
+            if state["mode"] != "NOMINAL":
+                break
+        v.wait_mode("BACKUP", 10)
         ev = v.status()["watchdog"]
         print(f"10x: fallback {ev['reason']}: {ev['detail']}")
         assert ev["reason"] in ("TRACKING_ERROR", "PREDICTION_ERROR", "SATURATION", "ESTIMATE_PINNED"), ev
