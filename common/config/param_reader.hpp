@@ -8,7 +8,9 @@
 
 #include "config/config_error.hpp"
 
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -52,6 +54,17 @@ class ParamReader {
   std::set<std::string> retired_;  // declared, but not listed as allowed
   YAML::Node scratch_;
 };
+
+// Reads the SI `key` into `model_value`, a field the core keeps in other units (the paper's ft, slug,
+// lbf): `model_from_si` (a model/units.hpp function) converts once, here at load. An absent key leaves
+// the field's default untouched, so the built-in paper figures take no round trip through SI.
+template <class ModelFromSi>
+void number_in_model_units(ParamReader& r, const std::string& key, double& model_value, double min_si,
+                           double max_si, const std::string& unit_si, ModelFromSi model_from_si) {
+  double si = std::numeric_limits<double>::quiet_NaN();  // number() refuses a non-finite value in the file
+  r.number(key, si, min_si, max_si, unit_si);
+  if (!std::isnan(si)) model_value = model_from_si(si);
+}
 
 // Loads a YAML file; a missing file is an empty mapping only when `optional`.
 YAML::Node load_yaml_file(const std::string& path, bool optional);
