@@ -14,12 +14,19 @@ void read_bounds(ParamReader r, control::ProjectionBounds& b, double epsilon) {
 }  // namespace
 
 void read_plant(ParamReader r, model::PlantParams& p) {
-  r.number("length_ft", p.length_ft, 1.0, 2000.0, "ft");
-  r.number("speed_ftps", p.speed_ftps, 0.1, 100.0, "ft/s");
-  r.number("mass_slug", p.mass_slug, 1.0, 1e9, "slug");
-  r.number("rho_slugpft3", p.rho_slugpft3, 0.1, 10.0, "slug/ft^3");
-  r.number("gravity_ftps2", p.gravity_ftps2, 1.0, 100.0, "ft/s^2");
-  r.number("zg_minus_zb_ft", p.zg_minus_zb_ft, -100.0, 100.0, "ft");
+  // SI in the file; the model keeps the paper's ft and slug (its Appendix 1 figures), converted here.
+  number_in_model_units(r, "length_m", p.length_ft, 0.3, 600.0, "m", model::ft_from_m);
+  number_in_model_units(r, "speed_mps", p.speed_ftps, 0.03, 30.0, "m/s", model::ftps_from_mps);
+  number_in_model_units(r, "mass_kg", p.mass_slug, 10.0, 1e10, "kg", model::slug_from_kg);
+  number_in_model_units(r, "density_kgpm3", p.rho_slugpft3, 50.0, 5000.0, "kg/m^3", model::slugpft3_from_kgpm3);
+  number_in_model_units(r, "gravity_mps2", p.gravity_ftps2, 0.3, 30.0, "m/s^2", model::ftps2_from_mps2);
+  number_in_model_units(r, "zg_minus_zb_m", p.zg_minus_zb_ft, -30.0, 30.0, "m", model::ft_from_m);
+  r.retired("length_ft", "config files are in SI: use length_m");
+  r.retired("speed_ftps", "config files are in SI: use speed_mps");
+  r.retired("mass_slug", "config files are in SI: use mass_kg");
+  r.retired("rho_slugpft3", "config files are in SI: use density_kgpm3");
+  r.retired("gravity_ftps2", "config files are in SI: use gravity_mps2");
+  r.retired("zg_minus_zb_ft", "config files are in SI: use zg_minus_zb_m");
   r.number("iy_nd", p.iy_nd, 1e-9, 1.0, "1");
   r.number("plane_limit_deg", p.plane_limit_deg, 0.1, 90.0, "deg");
   r.number("plane_rate_limit_degps", p.plane_rate_limit_degps, 0.0, 1000.0, "deg/s");
@@ -43,8 +50,12 @@ void read_plant(ParamReader r, model::PlantParams& p) {
 
 void read_disturbance(ParamReader r, model::DisturbanceParams& d) {
   r.number("scale", d.scale, 0.0, 1000.0, "x paper level");
-  r.number("force_std_per_scale", d.force_std_per_scale, 0.0, 1e9, "slug ft/s^2");
-  r.number("moment_std_per_scale", d.moment_std_per_scale, 0.0, 1e12, "slug ft^2/s^2");
+  // The model's Zd, Md are in slug ft/s^2 = lbf and slug ft^2/s^2 = lbf ft (the paper's units).
+  number_in_model_units(r, "force_std_per_scale_n", d.force_std_per_scale, 0.0, 5e9, "N", model::lbf_from_n);
+  number_in_model_units(r, "moment_std_per_scale_nm", d.moment_std_per_scale, 0.0, 1.5e12, "N m",
+                        model::lbfft_from_nm);
+  r.retired("force_std_per_scale", "config files are in SI: use force_std_per_scale_n");
+  r.retired("moment_std_per_scale", "config files are in SI: use moment_std_per_scale_nm");
   r.number("filter_pole_radps", d.filter_pole_radps, 1e-3, 1e4, "rad/s");
   r.number("noise_sample_time_s", d.noise_sample_time_s, 1e-5, 1.0, "s");
   r.unsigned_integer("seed", d.seed);

@@ -21,8 +21,11 @@ EnvironmentConfig load_environment(const std::string& path) {
     model::GustStep step;
     g.number("start_s", step.start_s, 0.0, 1e9, "s");
     g.number("duration_s", step.duration_s, 0.0, 1e9, "s");
-    g.number("force_z", step.force_z, -1e9, 1e9, "slug ft/s^2");
-    g.number("moment_m", step.moment_m, -1e12, 1e12, "slug ft^2/s^2");
+    // The model adds them to Zd, Md: slug ft/s^2 = lbf and slug ft^2/s^2 = lbf ft.
+    number_in_model_units(g, "force_z_n", step.force_z, -5e9, 5e9, "N", model::lbf_from_n);
+    number_in_model_units(g, "moment_m_nm", step.moment_m, -1.5e12, 1.5e12, "N m", model::lbfft_from_nm);
+    g.retired("force_z", "config files are in SI: use force_z_n");
+    g.retired("moment_m", "config files are in SI: use moment_m_nm");
     g.reject_unknown();
     env.gusts.push_back(step);
   }

@@ -1,7 +1,7 @@
 #pragma once
 // The scripted environment of a soak run (gust steps, sensor noise and dropouts), read from the
 // file dive-plant gets with --environment (dive-soak writes it from the profile's `gusts` and
-// `sensor` sections). User units in the file (m, deg); model units (ft, rad) out.
+// `sensor` sections). SI in the file (m, N, N m; angles in deg); model units (ft, lbf, rad) out.
 #include <string>
 #include <vector>
 

@@ -1,7 +1,8 @@
 # Gust steps on a 1x sea: a heave force and a pitch moment switched on and held (a wave slam, a
 # density front), once at each held depth. The adaptive law must absorb them without the watchdog.
-# force_z 8000 slug ft/s^2 is about a third of what both planes at 30 deg can push; moment_m
-# 2e5 slug ft^2/s^2 about what the stern plane gives at 3 deg. Gust times count from the plant's start.
+# force_z_n 35.6 kN (8000 slug ft/s^2 = 8000 lbf) is about a third of what both planes at 30 deg can
+# push; moment_m_nm 271 kN m (2e5 slug ft^2/s^2 = 2e5 lbf ft) about what the stern plane gives at 3 deg.
+# Gust times count from the plant's start.
 name: gusts
 initial_depth_m: 20.0
 disturbance: {scale: 1, seed: 21}
@@ -13,8 +14,8 @@ commands:
 gusts:
   period_s: 600
   steps:
-    - {at_s: 150, duration_s: 60, force_z: 8000, moment_m: 2.0e5}
-    - {at_s: 450, duration_s: 60, force_z: -8000, moment_m: -2.0e5}
+    - {at_s: 150, duration_s: 60, force_z_n: 35585.772922084, moment_m_nm: 271163.5896662801}
+    - {at_s: 450, duration_s: 60, force_z_n: -35585.772922084, moment_m_nm: -271163.5896662801}
 pass:
   max_settled_error_m: 0.3
   max_pitch_deg: 3.0

@@ -51,6 +51,9 @@ def good():
     (lambda p: p["commands"]["sequence"][0].update(depth_m=300.0), "[0.0, 299.0] m"),
     (lambda p: p["commands"]["sequence"][0].update(depth_m=-1.0), "'commands.sequence[0].depth_m'"),
     (lambda p: p.update(gusts={"steps": [{"at_s": 1}]}), "'gusts.steps[0]'"),
+    (lambda p: p.update(gusts={"steps": [{"at_s": 1, "duration_s": 2, "force_z": 8000}]}),
+     "'gusts.steps[0].force_z' was removed: profiles are in SI: use force_z_n"),
+    (lambda p: p.update(gusts={"steps": [{"at_s": 1, "duration_s": 2, "moment_m": 2e5}]}), "use moment_m_nm"),
     (lambda p: p.update(faults={"events": [{"at_s": 1, "action": "kill", "target": "dive-plant", "for_s": 1}]}),
      "'faults.events[0]' on dive-plant"),
     (lambda p: p.update(faults={"events": [{"at_s": 1, "action": "explode", "target": "dive-autopilot", "for_s": 1}]}),
@@ -96,3 +99,17 @@ def test_run_config_merges_overrides_into_a_copy(tmp_path):
     import yaml
     assert yaml.safe_load(open(os.path.join(out, "watchdog.yaml"))) == {"detectors": {"a": 1, "b": 5}}
     assert yaml.safe_load(open(cfg / "watchdog.yaml")) == {"detectors": {"a": 1, "b": 2}}
+
+
+def test_environment_file_passes_the_gusts_in_si(tmp_path):
+    # The shipped gusts profile: the paper-scale 8000 slug ft/s^2 (= lbf) and 2e5 slug ft^2/s^2 (= lbf ft)
+    # written as N and N m for the plant's --environment file (1 lbf = 4.4482216152605 N, 1 ft = 0.3048 m).
+    profile = pr.load_profile(os.path.join(ROOT, "config", "profiles", "gusts.yaml"))
+    out = pr.environment_file(profile, 600, str(tmp_path / "environment.yaml"))
+    import yaml
+    steps = yaml.safe_load(open(out))["gusts"]
+    assert [s["start_s"] for s in steps][:2] == [150, 450]
+    assert steps[0]["force_z_n"] == pytest.approx(8000 * 4.4482216152605, rel=1e-12)
+    assert steps[0]["moment_m_nm"] == pytest.approx(2e5 * 4.4482216152605 * 0.3048, rel=1e-12)
+    assert steps[1]["force_z_n"] == pytest.approx(-8000 * 4.4482216152605, rel=1e-12)
+    assert not {"force_z", "moment_m"} & set(steps[0])

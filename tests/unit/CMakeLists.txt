@@ -77,6 +77,8 @@ if(TARGET dive-plant AND TARGET dive-autopilot AND TARGET dive-watchdog AND TARG
       "reliability|    reliability: reliable|    reliability: sometimes|qos.yaml: profiles.state.reliability: unknown value 'sometimes' .allowed: reliable, best_effort."
       "strength|strength: 10|strength: -3|qos.yaml: profiles.command_backup.strength: -3 is out of range .allowed: an integer in .0, 2147483647.."
       "typo|deadline_s: 0.25|deadlin_s: 0.25|qos.yaml: profiles.state.deadlin_s: unknown key .allowed: [a-z_, ]*deadline_s")
+  set(bad_plant_cases  # plant.yaml is SI: an old imperial key names its successor
+      "imperial_length|  length_m: 87.17280000000001|  length_ft: 286.0|plant.yaml: plant.length_ft: this key was removed: config files are in SI: use length_m")
   set(cross_cases  # checks across files: only the programs that load every file run them
       "override_strength|strength: 30|strength: 15|qos.yaml: profiles.command_override.strength: 15 cannot take the planes from a live autopilot .allowed: > profiles.command.strength .20.."
       "status_deadline|status_deadline_s: 0.25|status_deadline_s: 0.1|watchdog.yaml: detectors.status_deadline_s: 0.1 s is shorter than the autopilot_status topic's QoS deadline")
@@ -85,7 +87,7 @@ if(TARGET dive-plant AND TARGET dive-autopilot AND TARGET dive-watchdog AND TARG
   set(program_args_dive-watchdog "")
   set(program_args_dive-record "--out;${CMAKE_CURRENT_BINARY_DIR}/bad_config_record;--duration-s;1")
   set(program_args_divectl "depth;10")  # depth loads every file (status reads qos.yaml only)
-  foreach(group bad_qos_cases cross_cases)
+  foreach(group bad_qos_cases bad_plant_cases cross_cases)
     foreach(case IN LISTS ${group})
       string(REPLACE "|" ";" parts "${case}")
       list(GET parts 0 name)
@@ -95,9 +97,11 @@ if(TARGET dive-plant AND TARGET dive-autopilot AND TARGET dive-watchdog AND TARG
       set(config_file qos.yaml)
       if(name STREQUAL "status_deadline")
         set(config_file watchdog.yaml)
+      elseif(group STREQUAL "bad_plant_cases")
+        set(config_file plant.yaml)
       endif()
       foreach(program dive-plant dive-autopilot dive-watchdog dive-record divectl)
-        if(group STREQUAL "cross_cases" AND program STREQUAL "dive-record")
+        if((group STREQUAL "cross_cases" OR group STREQUAL "bad_plant_cases") AND program STREQUAL "dive-record")
           continue()  # the recorder reads qos.yaml only (checked by the single-file cases)
         endif()
         add_test(NAME config_bad_${name}_exits_2_${program}

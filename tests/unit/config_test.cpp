@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -27,6 +28,13 @@ std::string error_of(const std::string& dir) {
   }
   return "";
 }
+
+// Relative closeness: the SI figures in plant.yaml must give back the paper's to round-off.
+::testing::AssertionResult near_relative(double got, double want, double rel) {
+  if (std::abs(got - want) <= rel * std::abs(want)) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << got << " is not " << want << " to " << rel << " relative";
+}
+constexpr double kPaperFigureRel = 1e-9;
 }  // namespace
 
 TEST(Config, ShippedFilesLoadWithThePapersValues) {
@@ -35,6 +43,91 @@ TEST(Config, ShippedFilesLoadWithThePapersValues) {
   EXPECT_DOUBLE_EQ(cfg.autopilot.gamma, 1000.0);
   EXPECT_DOUBLE_EQ(cfg.scenario.uncertainty_au, 1.6);
   EXPECT_DOUBLE_EQ(cfg.autopilot.mu_bounds.upper, 20.0);
+}
+
+// plant.yaml is SI; the model keeps Lee & Singh's Appendix 1 figures in ft, slug, slug ft/s^2.
+TEST(Config, ShippedSiPlantGivesThePapersImperialFigures) {
+  const auto cfg = load_sim_config(DIVE_CONFIG_DIR);
+  EXPECT_TRUE(near_relative(cfg.plant.length_ft, 286.0, kPaperFigureRel));
+  EXPECT_TRUE(near_relative(cfg.plant.speed_ftps, 8.43, kPaperFigureRel));
+  EXPECT_TRUE(near_relative(cfg.plant.mass_slug, 1.52e5, kPaperFigureRel));
+  EXPECT_TRUE(near_relative(cfg.plant.rho_slugpft3, 2.0, kPaperFigureRel));
+  EXPECT_TRUE(near_relative(cfg.plant.gravity_ftps2, 32.2, kPaperFigureRel));
+  EXPECT_TRUE(near_relative(cfg.plant.zg_minus_zb_ft, -1.5, kPaperFigureRel));
+  EXPECT_TRUE(near_relative(cfg.disturbance.force_std_per_scale, 3000.0, kPaperFigureRel));
+  EXPECT_TRUE(near_relative(cfg.disturbance.moment_std_per_scale, 3000.0, kPaperFigureRel));
+  // Non-dimensional coefficients are read as they are.
+  EXPECT_DOUBLE_EQ(cfg.plant.iy_nd, 5.6867e-4);
+  EXPECT_DOUBLE_EQ(cfg.plant.coeff.z_w, -0.0110);
+}
+
+// Stronger than the above, and what keeps every paper table bit for bit what it was in ft: the shipped
+// SI values were picked to convert to the very doubles of the built-in defaults (the paper's figures).
+TEST(Config, ShippedSiPlantConvertsToExactlyTheBuiltInDefaults) {
+  const auto cfg = load_sim_config(DIVE_CONFIG_DIR);
+  const dive::model::PlantParams paper;
+  const dive::model::DisturbanceParams paper_sea;
+  EXPECT_EQ(cfg.plant.length_ft, paper.length_ft);
+  EXPECT_EQ(cfg.plant.speed_ftps, paper.speed_ftps);
+  EXPECT_EQ(cfg.plant.mass_slug, paper.mass_slug);
+  EXPECT_EQ(cfg.plant.rho_slugpft3, paper.rho_slugpft3);
+  EXPECT_EQ(cfg.plant.gravity_ftps2, paper.gravity_ftps2);
+  EXPECT_EQ(cfg.plant.zg_minus_zb_ft, paper.zg_minus_zb_ft);
+  EXPECT_EQ(cfg.disturbance.force_std_per_scale, paper_sea.force_std_per_scale);
+  EXPECT_EQ(cfg.disturbance.moment_std_per_scale, paper_sea.moment_std_per_scale);
+}
+
+// Round SI figures, converted by hand from the definitions (1 ft = 0.3048 m, 1 lbf = 4.4482216152605 N,
+// 1 slug = 1 lbf s^2/ft), so the test does not lean on the loader's own constants.
+TEST(Config, SiPlantValuesAreConvertedToTheModelsUnits) {
+  const auto cfg = load_sim_config(write_config("si", "plant:\n  length_m: 100\n  speed_mps: 3\n  mass_kg: 1.0e6\n"
+                                                      "  density_kgpm3: 1025\n  gravity_mps2: 9.80665\n"
+                                                      "  zg_minus_zb_m: -0.5\n"
+                                                      "disturbance:\n  force_std_per_scale_n: 1000\n"
+                                                      "  moment_std_per_scale_nm: 2000\n",
+                                                ""));
+  const double ft_m = 0.3048, lbf_n = 4.4482216152605, slug_kg = lbf_n / ft_m;
+  EXPECT_TRUE(near_relative(cfg.plant.length_ft, 100.0 / ft_m, 1e-12));
+  EXPECT_TRUE(near_relative(cfg.plant.speed_ftps, 3.0 / ft_m, 1e-12));
+  EXPECT_TRUE(near_relative(cfg.plant.mass_slug, 1.0e6 / slug_kg, 1e-12));
+  EXPECT_TRUE(near_relative(cfg.plant.rho_slugpft3, 1025.0 * ft_m * ft_m * ft_m / slug_kg, 1e-12));
+  EXPECT_NEAR(cfg.plant.rho_slugpft3, 1.9888, 1e-4);  // sea water's 1025 kg/m^3 is about the paper's 2 slug/ft^3
+  EXPECT_TRUE(near_relative(cfg.plant.gravity_ftps2, 9.80665 / ft_m, 1e-12));
+  EXPECT_NEAR(cfg.plant.gravity_ftps2, 32.174, 1e-3);  // standard gravity in ft/s^2
+  EXPECT_TRUE(near_relative(cfg.plant.zg_minus_zb_ft, -0.5 / ft_m, 1e-12));
+  EXPECT_TRUE(near_relative(cfg.disturbance.force_std_per_scale, 1000.0 / lbf_n, 1e-12));
+  EXPECT_TRUE(near_relative(cfg.disturbance.moment_std_per_scale, 2000.0 / (lbf_n * ft_m), 1e-12));
+}
+
+TEST(Config, SiPlantRangeIsInSi) {
+  const auto msg = error_of(write_config("si_range", "plant:\n  length_m: 1000\n", ""));
+  EXPECT_NE(msg.find("plant.length_m: 1000 m is out of range (allowed: [0.3, 600] m)"), std::string::npos) << msg;
+}
+
+// An old plant.yaml must not fall back to defaults silently: each imperial key names its SI successor.
+TEST(Config, ImperialPlantKeysAreRefusedWithTheirSiName) {
+  struct Moved {
+    const char* yaml;
+    const char* old_path;
+    const char* new_key;
+  };
+  const Moved moved[] = {
+      {"plant:\n  length_ft: 286.0\n", "plant.length_ft", "length_m"},
+      {"plant:\n  speed_ftps: 8.43\n", "plant.speed_ftps", "speed_mps"},
+      {"plant:\n  mass_slug: 1.52e5\n", "plant.mass_slug", "mass_kg"},
+      {"plant:\n  rho_slugpft3: 2.0\n", "plant.rho_slugpft3", "density_kgpm3"},
+      {"plant:\n  gravity_ftps2: 32.2\n", "plant.gravity_ftps2", "gravity_mps2"},
+      {"plant:\n  zg_minus_zb_ft: -1.5\n", "plant.zg_minus_zb_ft", "zg_minus_zb_m"},
+      {"disturbance:\n  force_std_per_scale: 3000\n", "disturbance.force_std_per_scale", "force_std_per_scale_n"},
+      {"disturbance:\n  moment_std_per_scale: 3000\n", "disturbance.moment_std_per_scale", "moment_std_per_scale_nm"},
+  };
+  int i = 0;
+  for (const auto& m : moved) {
+    const auto msg = error_of(write_config("imperial_" + std::to_string(i++), m.yaml, ""));
+    const std::string expected =
+        std::string(m.old_path) + ": this key was removed: config files are in SI: use " + m.new_key;
+    EXPECT_NE(msg.find(expected), std::string::npos) << msg;
+  }
 }
 
 TEST(Config, OutOfRangeValueNamesTheKeyAndRange) {
@@ -54,8 +147,8 @@ TEST(Config, NanIsRejected) {
 }
 
 TEST(Config, UnknownKeyIsRejected) {
-  const auto msg = error_of(write_config("unknown", "plant:\n  lenght_ft: 300\n", ""));
-  EXPECT_NE(msg.find("plant.lenght_ft"), std::string::npos) << msg;
+  const auto msg = error_of(write_config("unknown", "plant:\n  lenght_m: 300\n", ""));
+  EXPECT_NE(msg.find("plant.lenght_m"), std::string::npos) << msg;
 }
 
 TEST(Config, NestedKeyNamesItsFullPath) {
@@ -89,12 +182,15 @@ std::string environment_error(const std::string& name, const std::string& text) 
 
 TEST(EnvironmentConfig, ConvertsUserUnitsToModelUnits) {
   const auto path = std::filesystem::temp_directory_path() / "dive_env_test_ok.yaml";
-  std::ofstream(path) << "gusts:\n  - {start_s: 60, duration_s: 30, force_z: 20000, moment_m: -5000}\n"
+  // 4448.2216152605 N is 1000 lbf (= slug ft/s^2); -1355.8179483314004 N m is -1000 lbf ft.
+  std::ofstream(path) << "gusts:\n  - {start_s: 60, duration_s: 30, force_z_n: 4448.2216152605, "
+                         "moment_m_nm: -1355.8179483314004}\n"
                          "sensor: {depth_noise_std_m: 0.3048, pitch_noise_std_deg: 45, dropout_probability: 0.01}\n";
   const auto env = dive::config::load_environment(path.string());
   ASSERT_EQ(env.gusts.size(), 1u);
   EXPECT_DOUBLE_EQ(env.gusts[0].start_s, 60.0);
-  EXPECT_DOUBLE_EQ(env.gusts[0].moment_m, -5000.0);
+  EXPECT_TRUE(near_relative(env.gusts[0].force_z, 1000.0, 1e-12));
+  EXPECT_TRUE(near_relative(env.gusts[0].moment_m, -1000.0, 1e-12));
   EXPECT_DOUBLE_EQ(env.sensor.depth_noise_std_ft, 1.0);  // 0.3048 m is 1 ft
   EXPECT_NEAR(env.sensor.pitch_noise_std_rad, M_PI / 4, 1e-12);
   EXPECT_DOUBLE_EQ(env.sensor.dropout_probability, 0.01);
@@ -109,17 +205,28 @@ TEST(EnvironmentConfig, BadEntriesNameTheirKey) {
   EXPECT_NE(environment_error("top", "wind: 3\n").find("wind"), std::string::npos);
 }
 
+TEST(EnvironmentConfig, ImperialGustKeysAreRefusedWithTheirSiName) {
+  const auto force = environment_error("force_z", "gusts:\n  - {start_s: 1, duration_s: 2, force_z: 8000}\n");
+  EXPECT_NE(force.find("gusts[0].force_z: this key was removed: config files are in SI: use force_z_n"),
+            std::string::npos)
+      << force;
+  const auto moment = environment_error("moment_m", "gusts:\n  - {start_s: 1, duration_s: 2, moment_m: 2.0e5}\n");
+  EXPECT_NE(moment.find("gusts[0].moment_m: this key was removed: config files are in SI: use moment_m_nm"),
+            std::string::npos)
+      << moment;
+}
+
 // Every file reads through ParamReader, so every bad value reads "<file>: <key>: <why> (allowed: ...)".
 TEST(ParamReaderFormat, OutOfRangeNamesFileKeyValueAndAllowedRangeWithTheLine) {
-  const auto msg = error_of(write_config("format", "plant:\n  length_ft: 286.0\n  plane_limit_deg: 120\n", ""));
+  const auto msg = error_of(write_config("format", "plant:\n  length_m: 87.1728\n  plane_limit_deg: 120\n", ""));
   const auto file = std::filesystem::temp_directory_path() / "dive_config_test_format" / "plant.yaml";
   EXPECT_EQ(msg, file.string() + ": plant.plane_limit_deg: 120 deg is out of range (allowed: [0.1, 90] deg) [line 3]");
 }
 
 TEST(ParamReaderFormat, UnknownKeyListsTheKnownOnes) {
   const auto msg = error_of(write_config("unknown_list", "disturbance:\n  scael: 1\n", ""));
-  EXPECT_NE(msg.find("disturbance.scael: unknown key (allowed: filter_pole_radps, force_std_per_scale, "
-                     "moment_std_per_scale, noise_sample_time_s, scale, seed)"),
+  EXPECT_NE(msg.find("disturbance.scael: unknown key (allowed: filter_pole_radps, force_std_per_scale_n, "
+                     "moment_std_per_scale_nm, noise_sample_time_s, scale, seed)"),
             std::string::npos)
       << msg;
 }

@@ -20,6 +20,10 @@ CONFIG_FILES = {"plant.yaml", "autopilot.yaml", "services.yaml", "watchdog.yaml"
 PASS_KEYS = {"max_detection_s", "max_settled_error_m", "max_pitch_deg", "final_mode", "max_backup_fraction", "max_lost_samples",
              "expect_fallback", "min_depth_m", "max_depth_m", "settle_after_s",
              "max_plane_rate_rms_degps", "max_plant_overruns", "max_state_write_errors"}
+# A gust step's heave force (N) and pitch moment (N m), as the plant's --environment file takes them.
+GUST_FORCE_KEYS = ("force_z_n", "moment_m_nm")
+# The imperial keys they replaced (slug ft/s^2, slug ft^2/s^2), refused with the new name.
+RETIRED_GUST_KEYS = {"force_z": "force_z_n", "moment_m": "moment_m_nm"}
 KNOWN_KEYS = {"name", "initial_depth_m", "disturbance", "commands", "pass", "nonlinear", "gusts", "sensor", "faults",
               "config"}
 
@@ -80,8 +84,12 @@ def validate_profile(p, path, depth_range_m):
             raise ProfileError(f"{path}: 'commands.sequence[{i}].depth_m' must be in [{lo}, {hi}] m "
                                f"(services.yaml autopilot.min/max_depth_m)")
     for i, g in enumerate(p.get("gusts", {}).get("steps", [])):
-        if not (isinstance(g, dict) and {"at_s", "duration_s"} <= set(g) <= {"at_s", "duration_s", "force_z", "moment_m"}):
-            raise ProfileError(f"{path}: 'gusts.steps[{i}]' needs {{at_s, duration_s}} and optional force_z, moment_m")
+        for old, new in RETIRED_GUST_KEYS.items():
+            if isinstance(g, dict) and old in g:
+                raise ProfileError(f"{path}: 'gusts.steps[{i}].{old}' was removed: profiles are in SI: use {new}")
+        if not (isinstance(g, dict) and {"at_s", "duration_s"} <= set(g) <= {"at_s", "duration_s", *GUST_FORCE_KEYS}):
+            raise ProfileError(f"{path}: 'gusts.steps[{i}]' needs {{at_s, duration_s}} and optional "
+                               f"{', '.join(GUST_FORCE_KEYS)}")
     for i, f in enumerate(p.get("faults", {}).get("events", [])):
         if isinstance(f, dict) and f.get("target") in WALL_PAUSE_TARGETS:
             if not (f.get("action") == "pause" and isinstance(f.get("at_s"), (int, float))
@@ -136,7 +144,7 @@ def environment_file(profile, duration_s, path):
     if "gusts" not in profile and "sensor" not in profile:
         return None
     # Gust times count from the plant's start (the first command follows within seconds).
-    steps = [{k: g[k] for k in ("duration_s", "force_z", "moment_m") if k in g} | {"start_s": g["at_s"]}
+    steps = [{k: g[k] for k in ("duration_s", *GUST_FORCE_KEYS) if k in g} | {"start_s": g["at_s"]}
              for g in expand(profile.get("gusts", {}), "steps", duration_s + 600)]
     with open(path, "w") as f:
         yaml.safe_dump({"gusts": steps, "sensor": profile.get("sensor", {})}, f)

@@ -1,2 +1,2 @@
 plant:
-  length_ft: [unclosed
+  length_m: [unclosed
