@@ -14,7 +14,6 @@ the margins in docs/soak.md ("Detector margins in calm water").
   calm_matrix_test.py --bin-dir BUILD/services --config CONFIG [--leg NAME] [--shallow]
   calm_matrix_test.py ... --disturbance 10 [--seed 2]     # the same signals at sea (no verdict)
 """
-import argparse
 import os
 import re
 import sys
@@ -22,7 +21,7 @@ import threading
 import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
-from dive.harness import Vehicle  # noqa: E402
+from dive.harness import Vehicle, argument_parser  # noqa: E402
 
 FT = 0.3048
 # name: (initial depth m, targets m). Table 2 steps start from rest at the surface like the paper's.
@@ -117,9 +116,7 @@ def fly_leg(a, name, start_m, targets, results):
 
 
 def main():
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--bin-dir", required=True)
-    p.add_argument("--config", required=True)
+    p = argument_parser(description=__doc__.splitlines()[0])
     p.add_argument("--leg", action="append", choices=sorted({**LEGS, **DEEP_LEGS, **SEA_LEGS}),
                    help="run only these legs")
     p.add_argument("--shallow", action="store_true", help="only the legs down to 60 m")

@@ -9,7 +9,6 @@ whoever sent it and whatever its id; the watchdog re-sends a mission only to an 
   4. the watchdog re-sent exactly once (after the restart), always request 3.
 
   mission_test.py --bin-dir B --config C --raw-publisher P"""
-import argparse
 import re
 import signal
 import subprocess
@@ -17,7 +16,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
-from dive.harness import Vehicle  # noqa: E402
+from dive.harness import Vehicle, argument_parser  # noqa: E402
 
 
 def send(v, raw, target_m, request_id):
@@ -81,14 +80,11 @@ def main(a):
         sent = resends(v)
         print(f"watchdog re-sends: {sent}")
         assert sent and set(sent) == {"3"}, f"re-sends must be of request 3 only, after the restart: {sent}"
+        v.assert_alive("at the end of the mission")
         print("mission: PASS")
     finally:
         v.close()
 
 
 if __name__ == "__main__":
-    p = argparse.ArgumentParser()
-    p.add_argument("--bin-dir", required=True)
-    p.add_argument("--config", required=True)
-    p.add_argument("--raw-publisher", required=True)
-    sys.exit(main(p.parse_args()))
+    sys.exit(main(argument_parser(required=("--raw-publisher",)).parse_args()))

@@ -21,7 +21,6 @@ In every cell: afterwards a new `divectl depth N --wait` settles; the watchdog e
 moment does the mode the watchdog reports disagree with the command source the plant applies (NOMINAL:
 "l1", BACKUP: "backup", SAFE: "safe"), beyond a take-over grace after a change of either. Waits are
 conditions with timeouts, never fixed sleeps (a pause lasts until a condition on the vehicle's time)."""
-import argparse
 import os
 import signal
 import sys
@@ -29,7 +28,7 @@ import tempfile
 import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
-from dive.harness import Vehicle  # noqa: E402
+from dive.harness import Vehicle, argument_parser  # noqa: E402
 
 MULTIPLIER = 5           # realtime cells: simulated s per wall s
 # A take-over reaches the plant within the status deadline (0.25 s) plus one command lease (0.5 s);
@@ -82,8 +81,7 @@ def run_cell(a):
     v = Vehicle(a.bin_dir, a.config, multiplier=MULTIPLIER, mode=clock, recorder_dir=rec)
     try:
         v.wait_mode("NOMINAL", 90)
-        r = v.divectl("depth", "4", "--wait", "--json", "--timeout-s", "150")
-        assert r.returncode == 0, f"first manoeuvre: {r.returncode} {r.stderr}"
+        v.fly_to(4, 150, "first manoeuvre")
         v.wait_for(lambda s: s.get("command_source") == "l1", 10, "plant follows l1")
         t_fault = time.time_ns()
         args = {"dive-plant": v.plant_args, "dive-record": v.recorder_args}.get(service, [])
@@ -109,9 +107,8 @@ def run_cell(a):
                    "NOMINAL with the plant following l1 again")
         seen = modes_seen(v, t_fault)
         print(f"{a.cell}: modes after the fault {seen}")
-        r = v.divectl("depth", "8", "--wait", "--json", "--timeout-s", "200")
-        print(f"{a.cell}: depth 8 -> rc {r.returncode} {r.stdout.strip()}")
-        assert r.returncode == 0, f"manoeuvre after the fault: {r.returncode} {r.stderr}"
+        r = v.fly_to(8, 200, "manoeuvre after the fault")
+        print(f"{a.cell}: depth 8 -> {r.stdout.strip()}")
         final = v.status()
         assert final["watchdog"]["mode"] == "NOMINAL", final["watchdog"]
         if (service, fault) in expect_fallback:
@@ -133,8 +130,6 @@ def run_cell(a):
 
 
 if __name__ == "__main__":
-    p = argparse.ArgumentParser()
+    p = argument_parser()
     p.add_argument("cell")
-    p.add_argument("--bin-dir", required=True)
-    p.add_argument("--config", required=True)
     sys.exit(run_cell(p.parse_args()))

@@ -1,7 +1,6 @@
 #!/usr/bin/env python3
 """Watchdog failover tests with the real processes (issue 4). Thresholds come from config/watchdog.yaml:
 status deadline 0.25 s, recovery 10 s, bumpless step 2 deg; the plant runs at 50 Hz x5 (4 ms wall period)."""
-import argparse
 import math
 import os
 import signal
@@ -10,7 +9,7 @@ import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
 from dive import config, envelope  # noqa: E402
-from dive.harness import Vehicle  # noqa: E402
+from dive.harness import Vehicle, argument_parser, run_case  # noqa: E402
 
 FT = 0.3048
 DEADLINE_S, PERIOD_WALL_S, BUMPLESS_RAD = 0.25, 0.02 / 5, math.radians(2.0)
@@ -160,12 +159,7 @@ def malformed_commands(a):
         v.close()
 
 
+CASES = [kill_and_restart, freeze_and_thaw, disturbance_10x, malformed_commands]
+
 if __name__ == "__main__":
-    p = argparse.ArgumentParser()
-    p.add_argument("case", choices=["kill_and_restart", "freeze_and_thaw", "disturbance_10x", "malformed_commands"])
-    p.add_argument("--bin-dir", required=True)
-    p.add_argument("--config", required=True)
-    args = p.parse_args()
-    globals()[args.case](args)
-    print(f"{args.case}: passed")
-    sys.exit(0)
+    sys.exit(run_case(argument_parser(CASES).parse_args(), CASES))

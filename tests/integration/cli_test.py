@@ -16,7 +16,6 @@
 
 Every wait is a process exit with a timeout (divectl watch --once returns at the first state).
 """
-import argparse
 import json
 import os
 import re
@@ -27,6 +26,7 @@ import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import closed_loop_dds_test as cl  # noqa: E402  (claims this process's DDS domain)
+from dive.harness import argument_parser, run_case  # noqa: E402  (tools/ is on sys.path through cl)
 
 PROGRAMS = ["divectl", "dive-record", "dive-health", "dive-plant", "dive-autopilot", "dive-watchdog"]
 # Every program built on node::add_common_options; dive-health takes only its heartbeat file.
@@ -144,19 +144,8 @@ def installed_tree(args):
         shutil.rmtree(prefix)
 
 
-CASES = ["version", "help_lists_env", "global_options_anywhere", "watch_from_any_cwd", "installed_tree"]
+CASES = [version, help_lists_env, global_options_anywhere, watch_from_any_cwd, installed_tree]
 
 if __name__ == "__main__":
-    ap = argparse.ArgumentParser()
-    ap.add_argument("case", choices=CASES)
-    ap.add_argument("--bin-dir", required=True)
-    ap.add_argument("--config", required=True)
-    ap.add_argument("--build-dir", required=True)
-    ap.add_argument("--source-dir", required=True)
-    ap.add_argument("--cmake", required=True)
-    ap.add_argument("--project-version", required=True)
-    ap.add_argument("--dds-version", required=True)
-    a = ap.parse_args()
-    globals()[a.case](a)
-    print(f"{a.case}: passed")
-    sys.exit(0)
+    p = argument_parser(CASES, required=("--build-dir", "--source-dir", "--cmake", "--project-version", "--dds-version"))
+    sys.exit(run_case(p.parse_args(), CASES))

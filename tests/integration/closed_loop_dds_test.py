@@ -6,7 +6,6 @@ loopback interface only. Nothing sleeps for synchronisation: every wait is a pro
 timeout, a repeated divectl query with a deadline, or a condition variable on a process's log.
 Paper targets: Table 3 (h* = 10 ft, au = 1.6) from common/sim/paper_tables.hpp via tools/dive/paper.py.
 """
-import argparse
 import json
 import os
 import re
@@ -16,7 +15,7 @@ import sys
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
 from dive import paper  # noqa: E402
 from dive.domain import claim_domain  # noqa: E402
-from dive.harness import Services, service_env, wait_until  # noqa: E402
+from dive.harness import Services, argument_parser, run_case, service_env, wait_until  # noqa: E402
 
 DOMAIN = claim_domain()  # one per test process, held until it exits
 
@@ -205,16 +204,10 @@ def plant_rejects_nonfinite_commands(args):
     assert m and int(m[-1].group(2)) == total, [x.group(0) for x in m]
 
 
-CASES = ["lockstep_table3", "realtime_converges", "divectl_exit_codes", "rejects_bad_references",
-         "plant_rejects_nonfinite_commands"]
+CASES = [lockstep_table3, realtime_converges, divectl_exit_codes, rejects_bad_references,
+         plant_rejects_nonfinite_commands]
 
 if __name__ == "__main__":
-    ap = argparse.ArgumentParser()
-    ap.add_argument("case", choices=CASES)
-    ap.add_argument("--bin-dir", required=True)
-    ap.add_argument("--config", required=True)
-    ap.add_argument("--raw-publisher", help="tests/integration raw_publisher executable (malformed-input cases)")
-    a = ap.parse_args()
-    globals()[a.case](a)
-    print(f"{a.case}: passed")
-    sys.exit(0)
+    p = argument_parser(CASES)
+    p.add_argument("--raw-publisher", help="tests/integration raw_publisher executable (malformed-input cases)")
+    sys.exit(run_case(p.parse_args(), CASES))

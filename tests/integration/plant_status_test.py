@@ -16,7 +16,6 @@ timeout, or a dive-health probe repeated until a deadline; nothing sleeps for sy
   heartbeat_stop_cont    dive-plant --heartbeat-file: dive-health healthy while it runs, unhealthy
                          once it is SIGSTOPped, healthy again after SIGCONT.
 """
-import argparse
 import csv
 import json
 import os
@@ -32,6 +31,7 @@ import time
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import closed_loop_dds_test as cl  # noqa: E402  (claims this process's DDS domain)
 from closed_loop_dds_test import wait_until  # noqa: E402  (dive.harness's)
+from dive.harness import argument_parser, run_case  # noqa: E402  (tools/ is on sys.path through cl)
 
 
 def start_recorder(s, out_dir, preexec_fn=None):
@@ -219,16 +219,9 @@ def heartbeat_stop_cont(args):
     shutil.rmtree(hb_dir)
 
 
-CASES = ["plant_status_topic", "record_full_disk", "record_file_limit", "record_unwritable_file",
-         "heartbeat_stop_cont"]
+CASES = [plant_status_topic, record_full_disk, record_file_limit, record_unwritable_file, heartbeat_stop_cont]
 
 if __name__ == "__main__":
-    ap = argparse.ArgumentParser()
-    ap.add_argument("case", choices=CASES)
-    ap.add_argument("--bin-dir", required=True)
-    ap.add_argument("--config", required=True)
-    ap.add_argument("--raw-publisher", help="tests/integration raw_publisher executable")
-    a = ap.parse_args()
-    globals()[a.case](a)
-    print(f"{a.case}: passed")
-    sys.exit(0)
+    p = argument_parser(CASES)
+    p.add_argument("--raw-publisher", help="tests/integration raw_publisher executable")
+    sys.exit(run_case(p.parse_args(), CASES))

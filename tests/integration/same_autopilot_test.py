@@ -14,25 +14,19 @@ The reference reaches the autopilot before the plant starts (raw_publisher waits
 acknowledgement), so the mission is set before the first state in both runs. Nothing sleeps: every
 wait is a process exit or a log line with a timeout.
 """
-import argparse
 import os
 import subprocess
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
 from dive.domain import claim_domain  # noqa: E402
-from dive.harness import LogWatcher, service_env  # noqa: E402
+from dive.harness import LogWatcher, argument_parser, service_env  # noqa: E402
 
 STEPS, TARGET_M, DISTURBANCE, SEED = 3000, "3.048", "1", "7"
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--bin-dir", required=True)
-    ap.add_argument("--config", required=True)
-    ap.add_argument("--raw-publisher", required=True)
-    ap.add_argument("--twin", required=True)
-    args = ap.parse_args()
+    args = argument_parser(required=("--raw-publisher", "--twin")).parse_args()
     env = service_env(args.config, claim_domain(), loopback=True)  # a test-unique domain, loopback only
     exe = lambda name: os.path.join(args.bin_dir, name, name)
     procs = []

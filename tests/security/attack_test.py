@@ -18,7 +18,6 @@ defence behind the permissions) never even saw a foreign command writer. Run aga
 
   attack_test.py --bin-dir B --config C --keystore K --intruder EXE --keystore-tool tools/dive-keystore
 """
-import argparse
 import json
 import subprocess
 import os
@@ -26,7 +25,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
-from dive.harness import Vehicle  # noqa: E402
+from dive.harness import Vehicle, argument_parser  # noqa: E402
 
 ATTACK_S = 8.0
 TARGET_M = 10.0
@@ -52,8 +51,7 @@ def main(a):
     v = Vehicle(a.bin_dir, a.config, mode="lockstep")
     try:
         v.wait_mode("NOMINAL", 90)
-        r = v.divectl("depth", str(TARGET_M), "--wait", "--json", "--timeout-s", "200")
-        assert r.returncode == 0, f"first manoeuvre: {r.returncode} {r.stderr}"
+        v.fly_to(TARGET_M, 200, "first manoeuvre")
         before = v.status()
         print("before:", json.dumps({"mission": mission(before), "mode": before["watchdog"]["mode"]}))
         t0 = time.time_ns()
@@ -91,16 +89,11 @@ def main(a):
         plant = after["plant_status"]
         print(f"plant: {plant['commands_foreign']} foreign commands from {plant['foreign_command_writers']} writers")
         assert plant["commands_foreign"] == 0 and plant["foreign_command_writers"] == 0, plant
+        print("alive after the attacks:", v.assert_alive("after the attacks"))
         print("attack_test: PASS")
     finally:
         v.close()
 
 
 if __name__ == "__main__":
-    p = argparse.ArgumentParser()
-    p.add_argument("--bin-dir", required=True)
-    p.add_argument("--config", required=True)
-    p.add_argument("--keystore", required=True)
-    p.add_argument("--intruder", required=True)
-    p.add_argument("--keystore-tool", required=True)
-    sys.exit(main(p.parse_args()))
+    sys.exit(main(argument_parser(required=("--keystore", "--intruder", "--keystore-tool")).parse_args()))

@@ -6,7 +6,6 @@ and the reason, and --insecure is an explicit, loudly logged opt-out.
 Each case breaks one thing in a private keystore (tools/dive-keystore make-bad, or openssl for the
 kinds the tool does not make) and runs dive-plant and divectl against it. Exit 0 when every case
 passes; the failing cases are listed otherwise."""
-import argparse
 import os
 import shutil
 import subprocess
@@ -14,7 +13,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
-from dive.harness import service_env  # noqa: E402
+from dive.harness import argument_parser, service_env  # noqa: E402
 
 EXIT_BAD_CREDENTIALS = 2
 RUN_TIMEOUT_S = 60  # a refused start takes milliseconds; this only bounds a hung one
@@ -22,11 +21,7 @@ PLANT_STEPS = "5"   # a started plant stops by itself after this many steps
 
 
 def parse_args():
-    p = argparse.ArgumentParser()
-    p.add_argument("--bin-dir", required=True)
-    p.add_argument("--keystore-tool", required=True)
-    p.add_argument("--config", required=True)
-    return p.parse_args()
+    return argument_parser(required=("--keystore-tool",)).parse_args()
 
 
 class Case:

@@ -21,7 +21,6 @@ When the 11.0.1 package cannot be installed (no PyPI), it prints SKIPPED and exi
 
   foreign_client_test.py --bin-dir B --config C --venv DIR [--keystore K --operator-venv DIR]
 """
-import argparse
 import json
 import os
 import subprocess
@@ -29,7 +28,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
-from dive.harness import Vehicle  # noqa: E402
+from dive.harness import Vehicle, argument_parser  # noqa: E402
 
 SKIP = 77
 PACKAGE = "cyclonedds==11.0.1"
@@ -98,8 +97,7 @@ def run_operator(py, v, keystore):
     assert f"depth {OPERATOR_TARGET_M} m accepted" in r.stdout, r.stdout
     v.wait_for(lambda s: abs(s.get("depth_m", 0) - OPERATOR_TARGET_M) < DEPTH_BAND_M, 200,
                    f"the vehicle at the operator's {OPERATOR_TARGET_M} m")
-    state = alive(v)
-    assert all(state.values()), f"a service died after the operator client: {state}; logs {v.logs}"
+    state = v.assert_alive("after the operator client")
     print(f"operator identity: PASS: read state and status, depth {OPERATOR_TARGET_M} m accepted and reached; "
           f"alive {state}")
 
@@ -109,10 +107,6 @@ def run_client(py, v, extra_env=None):
     r = subprocess.run([py, CLIENT, "--domain", v.env["DIVE_DOMAIN"], "--duration-s", str(CLIENT_S)], env=env,
                        capture_output=True, text=True, timeout=120)
     return r
-
-
-def alive(v):
-    return {name: p.poll() is None for name, p in v.procs.items()}
 
 
 def main(a):
@@ -128,8 +122,7 @@ def main(a):
     v = Vehicle(a.bin_dir, a.config, mode="lockstep")
     try:
         v.wait_mode("NOMINAL", 90)
-        r = v.divectl("depth", str(TARGET_M), "--wait", "--json", "--timeout-s", "200")
-        assert r.returncode == 0, f"first manoeuvre: {r.returncode} {r.stderr}"
+        v.fly_to(TARGET_M, 200, "first manoeuvre")
         t0 = time.time_ns()
         r = run_client(py, v)
         t1 = time.time_ns()
@@ -139,9 +132,7 @@ def main(a):
         # A crash shows within a second of the lookup; wait on the watch stream for a further second of
         # vehicle states (lockstep: the plant only advances while plant, autopilot and watchdog all run).
         v.wait_for(lambda s: s.get("stamp_ns", 0) > t1 + 1_000_000_000, 30, "vehicle states 1 s after the client")
-        state = alive(v)
-        print("alive after the client:", state)
-        assert all(state.values()), f"a service died: {state}; logs {v.logs}"
+        print("alive after the client:", v.assert_alive("after the client"))
         r = v.divectl("status", "--json", timeout=30)
         lines = [line for line in r.stdout.splitlines() if line.startswith("{")]
         assert lines, f"divectl status printed no JSON: rc {r.returncode} stdout {r.stdout!r} stderr {r.stderr[-1000:]!r}"
@@ -175,10 +166,7 @@ def main(a):
 
 
 if __name__ == "__main__":
-    p = argparse.ArgumentParser()
-    p.add_argument("--bin-dir", required=True)
-    p.add_argument("--config", required=True)
-    p.add_argument("--venv", required=True)
+    p = argument_parser(required=("--venv",))
     p.add_argument("--keystore")
     p.add_argument("--operator-venv", help="secured only: venv for the operator-identity client (built if absent)")
     sys.exit(main(p.parse_args()))

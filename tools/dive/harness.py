@@ -5,7 +5,9 @@ conditions with timeouts (never fixed sleeps) and keep every service's log in on
   Services  processes + environment + divectl; what the integration tests drive (plant, autopilot)
   Vehicle   plant, autopilot, watchdog (and optionally the recorder) with a divectl watch; what the
             soak runner, the failover, security tests and the failover bench drive
+  argument_parser, run_case  the command line every process-level test (tests/*/*_test.py) shares
 """
+import argparse
 import json
 import os
 import re
@@ -18,6 +20,8 @@ import time
 from .domain import claim_domain
 
 TRUE_WORDS = ("1", "true", "yes", "on")
+# How long a divectl run may outlast its own --timeout-s (discovery, then the exit) before it counts as hung.
+DIVECTL_GRACE_S = 60
 
 
 def insecure(env):
@@ -52,6 +56,26 @@ def wait_until(what, probe, timeout):
         if last:
             return last
     raise AssertionError(f"timed out after {timeout} s waiting for {what} (last: {last})")
+
+
+def argument_parser(cases=None, required=(), description=None):
+    """The command line of a process-level test: --bin-dir (the build tree's services/) and --config (the
+    config directory), each option in `required` (a value it must be given) and, with `cases` (functions of
+    the parsed arguments), a first argument naming the case to run. Further options: add_argument."""
+    p = argparse.ArgumentParser(description=description)
+    if cases is not None:
+        p.add_argument("case", choices=[case.__name__ for case in cases])
+    for option in ("--bin-dir", "--config", *required):
+        p.add_argument(option, required=True)
+    return p
+
+
+def run_case(args, cases):
+    """Runs the case of `cases` that args.case names and says it passed; returns the exit code 0 (a failed
+    case raises: its AssertionError and traceback are the test's report)."""
+    next(case for case in cases if case.__name__ == args.case)(args)
+    print(f"{args.case}: passed")
+    return 0
 
 
 class LogWatcher:
@@ -135,6 +159,15 @@ class Services:
         return subprocess.run([self.exe("divectl"), *argv], env=self.env, capture_output=True, text=True,
                               timeout=timeout)
 
+    def fly_to(self, depth_m, timeout_s, what="a manoeuvre"):
+        """`divectl depth <depth_m> --wait --json`: asks for the depth and waits until the vehicle settles
+        there (divectl's own deadline timeout_s); fails naming `what` unless it settled (exit 0). Returns
+        divectl's result, whose last line is the manoeuvre's JSON figures."""
+        r = self.divectl("depth", str(depth_m), "--wait", "--json", "--timeout-s", str(timeout_s),
+                         timeout=timeout_s + DIVECTL_GRACE_S)
+        assert r.returncode == 0, f"{what}: divectl depth {depth_m} exit {r.returncode}: {r.stdout} {r.stderr}"
+        return r
+
     def status_with_rc(self, timeout=60):
         """`divectl status --json` as (exit code, dict or None)."""
         r = self.divectl("status", "--json", timeout=timeout)
@@ -154,6 +187,25 @@ class Services:
         r = self.divectl("watch", "--once", "--json", timeout=60)
         assert r.returncode == 0, (r.returncode, r.stderr)
         return json.loads(r.stdout.strip().splitlines()[-1])
+
+    def alive(self):
+        """{service name: still running} for every service started (a restarted one: its latest process)."""
+        return {name: p.poll() is None for name, p in self.procs.items()}
+
+    def assert_alive(self, when):
+        """Fails, naming each service that has exited with its exit code and log, unless every service
+        started is still running; `when` says at which point of the test. Returns alive()."""
+        state = self.alive()
+        dead = [f"{name} (exit {self.procs[name].returncode}, {self._log_place(name)})"
+                for name, running in state.items() if not running]
+        assert not dead, f"{when}: a service died: {', '.join(dead)}"
+        return state
+
+    def _log_place(self, name):
+        log = self.logs.get(name)
+        if isinstance(log, LogWatcher):
+            return "its output above"
+        return f"log {log}" if log else "its output in the test's own"
 
     def signal(self, name, sig):
         self.procs[name].send_signal(sig)
