@@ -17,31 +17,22 @@
 # Every process uses config/cyclonedds.xml on the loopback interface, on four domain ids locked for the
 # run (the first free from BENCH_DOMAIN, default 1, up).
 set -euo pipefail
-root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-cd "$root"
+source "$(dirname "${BASH_SOURCE[0]}")/dive/bench.sh"
 
 SAMPLES="${SAMPLES:-3000}"
 RATE_HZ="${RATE_HZ:-100}"
 PERF_S="${PERF_S:-10}"
 STEPS="${STEPS:-20000}"
-B="$root/build/default"
+command -v ddsperf >/dev/null || { echo "bench-dds: ddsperf not found (package cyclonedds-tools)" >&2; exit 2; }
+# Four domain ids nobody else holds (the flock directory of tools/dive/domain.py: tests, soaks); $root, $B,
+# $tmp and $pids (cleaned up on exit) as tools/dive/bench.sh says.
+bench_start bench-dds 4 services/dive-plant/dive-plant services/dive-autopilot/dive-autopilot bench/dds_loop_latency
+export DIVE_LOG_LEVEL=info
 plant="$B/services/dive-plant/dive-plant"
 autopilot="$B/services/dive-autopilot/dive-autopilot"
 latency="$B/bench/dds_loop_latency"
-for exe in "$plant" "$autopilot" "$latency"; do
-  [[ -x "$exe" ]] || { echo "bench-dds: $exe not built (cmake --preset default && cmake --build --preset default)" >&2; exit 2; }
-done
-command -v ddsperf >/dev/null || { echo "bench-dds: ddsperf not found (package cyclonedds-tools)" >&2; exit 2; }
-
-export CYCLONEDDS_URI="file://$root/config/cyclonedds.xml" DIVE_DDS_AUTODETERMINE=false DIVE_DDS_INTERFACE=lo
-export DIVE_CONFIG="$root/config" DIVE_LOG_LEVEL=info
-# Four domain ids nobody else holds: the same flock directory as tools/dive/domain.py (tests, soaks).
-source "$root/tools/dive/bench.sh"
-claim_domains 4 || { echo "bench-dds: no 4 free DDS domain ids in ${DIVE_DOMAIN_LOCK_DIR:-/tmp/dive-dds-domains}" >&2; exit 2; }
 domains=("${DIVE_CLAIMED_DOMAINS[@]}")
 d_latency=${domains[0]} d_perf=${domains[1]} d_perf_rate=${domains[2]} d_lockstep=${domains[3]}
-
-bench_processes  # $tmp, $pids: cleaned up on exit (tools/dive/bench.sh)
 
 echo "== machine: $(nproc) vCPU $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(. /etc/os-release && echo "$PRETTY_NAME"), load $(cut -d' ' -f1-3 /proc/loadavg)"
 echo "== domains: latency $d_latency, ddsperf $d_perf / $d_perf_rate, lockstep $d_lockstep (loopback)"

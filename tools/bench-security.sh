@@ -14,28 +14,19 @@
 # Secure = a fresh keystore from tools/dive-keystore, governance as shipped (discovery and every
 # dive topic encrypted). Plain = DIVE_INSECURE=1.
 set -euo pipefail
-root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-cd "$root"
+source "$(dirname "${BASH_SOURCE[0]}")/dive/bench.sh"
 
 RUNS="${RUNS:-3}"
 SAMPLES="${SAMPLES:-3000}"
 RATE_HZ="${RATE_HZ:-100}"
 SYSTEM_S="${SYSTEM_S:-20}"
-B="$root/build/default"
+# One domain id (the flock directory of tools/dive/domain.py); $root, $B, $tmp and $pids (cleaned up on
+# exit) as tools/dive/bench.sh says.
+bench_start bench-security 1 services/dive-plant/dive-plant services/dive-autopilot/dive-autopilot \
+  services/dive-watchdog/dive-watchdog services/dive-record/dive-record bench/dds_loop_latency
+export DIVE_LOG_LEVEL=warn DIVE_DOMAIN="${DIVE_CLAIMED_DOMAINS[0]}"
 svc="$B/services"
 latency="$B/bench/dds_loop_latency"
-for exe in "$svc/dive-plant/dive-plant" "$svc/dive-autopilot/dive-autopilot" "$svc/dive-watchdog/dive-watchdog" \
-           "$svc/dive-record/dive-record" "$latency"; do
-  [[ -x "$exe" ]] || { echo "bench-security: $exe not built (cmake --build --preset default)" >&2; exit 2; }
-done
-
-export CYCLONEDDS_URI="file://$root/config/cyclonedds.xml" DIVE_DDS_AUTODETERMINE=false DIVE_DDS_INTERFACE=lo
-export DIVE_CONFIG="$root/config" DIVE_LOG_LEVEL=warn
-source "$root/tools/dive/bench.sh"  # the same flock directory as tools/dive/domain.py
-claim_domains 1 || { echo "bench-security: no free DDS domain id in ${DIVE_DOMAIN_LOCK_DIR:-/tmp/dive-dds-domains}" >&2; exit 2; }
-export DIVE_DOMAIN="${DIVE_CLAIMED_DOMAINS[0]}"
-
-bench_processes  # $tmp, $pids: cleaned up on exit (tools/dive/bench.sh)
 ks="$tmp/keystore"
 bash tools/dive-keystore init "$ks" >/dev/null
 ticks=$(getconf CLK_TCK)
@@ -47,7 +38,7 @@ mode_env() {
 }
 
 echo "== machine: $(nproc) vCPU $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(. /etc/os-release && echo "$PRETTY_NAME"), load $(cut -d' ' -f1-3 /proc/loadavg)"
-echo "== commit $(git rev-parse --short HEAD 2>/dev/null || echo unknown), domain $domain, $RUNS runs"
+echo "== commit $(git rev-parse --short HEAD 2>/dev/null || echo unknown), domain $DIVE_DOMAIN, $RUNS runs"
 results="$tmp/results.jsonl"
 for ((run = 1; run <= RUNS; run++)); do
   for mode in plain secure; do
