@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""A foreign DDS participant (PyPI `cyclonedds`, the types of tools/examples/dive_types.py, written from
-idl/dive.idl by hand as a user's own script would): it reads AND writes every dive topic for --duration-s,
+"""A foreign DDS participant (PyPI `cyclonedds`, the types of tools/examples/dive_types.py, generated from
+idl/dive.idl, as a user's own script would use them): it reads AND writes every dive topic for --duration-s,
 then prints one JSON line with what it read and how many of our endpoints it matched. Run by foreign_client_test.py in a venv it makes.
 
 Its writes are what issue 10's intruder did, but harmless-looking to a naive reader: commands at ownership

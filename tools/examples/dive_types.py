@@ -1,8 +1,9 @@
-"""Every dive topic type, written by hand from idl/dive.idl for the Python `cyclonedds` package (0.10.x),
-as a user's own client would: tools/examples/operator_client.py and tests/security/foreign_client.py use
-them. Names and field order must match the IDL exactly: our services carry no XTypes type information, so
-DDS matches a topic by its type name and the CDR layout must agree. tests/tooling/test_dive_types.py checks
-every struct and enum here against the IDL, so this copy cannot drift from it."""
+"""Every dive topic type for the Python `cyclonedds` package (0.10.x), as a user's own client needs them:
+tools/examples/operator_client.py and tests/security/foreign_client.py use them. Names and field order must
+match the IDL exactly: our services carry no XTypes type information, so DDS matches a topic by its type
+name and the CDR layout must agree. So the classes below the marker are generated from idl/dive.idl by
+tools/dive/idl.py (this file stays a plain module a user can copy), and tests/tooling/test_dive_types.py
+fails when they are not what the generator makes of today's IDL, or when their names stray from the IDL's."""
 from dataclasses import dataclass
 
 from cyclonedds.idl import IdlEnum, IdlStruct
@@ -12,6 +13,9 @@ from cyclonedds.idl.types import int64, uint64, uint8, uint32, bounded_str, arra
 VEHICLE_STATE = "dive/vehicle_state"  # topic names: common/dds/dive_topics.hpp
 AUTOPILOT_STATUS = "dive/autopilot_status"
 DEPTH_REFERENCE = "dive/depth_reference"
+
+
+# ---- generated from idl/*.idl by tools/dive/idl.py (python3 -m dive.idl --update FILE): do not edit below
 
 
 @dataclass
