@@ -47,6 +47,10 @@ def hold_while_vehicle_runs(v, sim_s):
 
 
 def resends(v):
+    """Request ids the watchdog re-sent, from its log: the one record of its decision. The re-sent
+    DepthReference's mission_resend flag is not among dive-record's depth_reference.csv columns, no
+    SupervisorEvent is published for it, and an autopilot that has a mission ignores a re-send, so its
+    status (reference_request_id) cannot show a needless one."""
     return re.findall(r"re-sending request (\d+)", open(v.logs["dive-watchdog"]).read())
 
 
