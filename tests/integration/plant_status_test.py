@@ -57,16 +57,21 @@ def plant_status_topic(args):
         assert st["command_source"] == "" and st["command_source_changes"] == 0, st
         assert st["source_changed_ns"] == 0 and st["commands_applied"] == 0, st
         assert st["command_timed_out"] is True, st  # no command ever: safe planes
-        # A source change is published at once, stamped between the commanding process's start and end.
+        # A source change is stamped when the plant applies the command, at its next step: after the
+        # commanding process starts, and possibly after it returns (its writes are acknowledged on
+        # delivery to the plant's reader, up to one 20 ms step before the plant takes them). It is
+        # published at once, so the status that shows it is read after the stamp.
         before_ns = time.time_ns()
         r = s.raw("command", "--bow", "0.01", "--stern", "0", "--count", "5", "--source-id", "fuzz")
         after_ns = time.time_ns()
         assert r.returncode == 0, (r.returncode, r.stderr)
         st = wait_until("the source change to 'fuzz'",
                         lambda: (lambda p: p if p and p["command_source"] == "fuzz" else None)(s.plant_status()), 30)
-        print(f"after 5 'fuzz' commands: {json.dumps(st)}")
+        seen_ns = time.time_ns()
+        print(f"after 5 'fuzz' commands: {json.dumps(st)}; stamped "
+              f"{(st['source_changed_ns'] - after_ns) * 1e-6:+.1f} ms after raw_publisher returned")
         assert st["previous_command_source"] == "" and st["command_source_changes"] == 1, st
-        assert before_ns <= st["source_changed_ns"] <= after_ns, (before_ns, st["source_changed_ns"], after_ns)
+        assert before_ns <= st["source_changed_ns"] <= seen_ns, (before_ns, st["source_changed_ns"], seen_ns)
         logged = s.plant_log.wait_for(r"command source '' -> 'fuzz' at step (\d+) \(wall (\d+) ns\)", 10)
         assert logged and int(logged.group(2)) == st["source_changed_ns"], (logged, st)
         assert int(logged.group(1)) == st["source_changed_step"], (logged.group(0), st)
