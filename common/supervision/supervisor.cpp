@@ -6,23 +6,6 @@
 
 namespace dive::supervision {
 
-const char* to_string(Mode m) {
-  switch (m) {
-    case Mode::Nominal: return "NOMINAL";
-    case Mode::Backup: return "BACKUP";
-    case Mode::Safe: return "SAFE";
-  }
-  return "?";
-}
-
-const char* to_string(Reason r) {
-  static constexpr std::array<const char*, 13> names{
-      "NONE",       "STATE_DEADLINE", "COMMAND_DEADLINE", "LIVELINESS_LOST", "SATURATION",      "TRACKING_ERROR",
-      "PREDICTION_ERROR", "ESTIMATE_PINNED", "NON_FINITE", "OPERATING_LIMIT", "OPERATOR_RESUME", "RECOVERED",
-      "TIME_RESET"};
-  return names[static_cast<std::size_t>(r)];
-}
-
 std::string SupervisorParams::validate() const {
   std::ostringstream err;
   auto positive = [&](double v, const char* name) {

@@ -2,35 +2,14 @@
 // The watchdog's decision logic (PX4 failsafe style): update(now, inputs) -> decision. Pure: time is
 // passed in, DDS statuses arrive as plain values, no I/O. Modes: NOMINAL (L1 drives) -> BACKUP
 // (fixed-gain backup drives) -> SAFE (planes at safe angles). Every detector has hysteresis.
-#include <array>
 #include <string>
 #include <vector>
 
 #include "model/units.hpp"
 #include "supervision/detectors.hpp"
+#include "supervision/mode.hpp"
 
 namespace dive::supervision {
-
-enum class Mode { Nominal, Backup, Safe };
-
-enum class Reason {
-  None,
-  StateDeadline,
-  CommandDeadline,
-  LivelinessLost,
-  Saturation,
-  TrackingError,
-  PredictionError,
-  EstimatePinned,
-  NonFinite,
-  OperatingLimit,
-  OperatorResume,
-  Recovered,
-  TimeReset
-};
-
-const char* to_string(Mode m);
-const char* to_string(Reason r);
 
 struct SupervisorParams {
   double status_deadline_s = 0.25;      // no autopilot status for this long: frozen or dead

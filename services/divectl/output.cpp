@@ -2,6 +2,7 @@
 
 #include "model/units.hpp"
 #include "node/wire.hpp"
+#include "supervision/mode.hpp"
 
 namespace dive::divectl {
 
@@ -44,7 +45,8 @@ nlohmann::json autopilot_status_json(const dive_AutopilotStatus& ap, std::int64_
 }
 
 nlohmann::json supervisor_event_json(const dive_SupervisorEvent& ev, std::int64_t now_ns) {
-  return {{"mode", kModes[ev.mode]}, {"reason", kReasons[ev.reason]}, {"since_s_ago", (now_ns - ev.since_ns) * 1e-9},
+  return {{"mode", supervision::mode_name(ev.mode)}, {"reason", supervision::reason_name(ev.reason)},
+          {"since_s_ago", (now_ns - ev.since_ns) * 1e-9},
           {"since_ns", ev.since_ns}, {"detail", node::sanitized(ev.detail)}};
 }
 

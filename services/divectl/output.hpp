@@ -2,19 +2,14 @@
 // divectl's JSON views of the wire samples (scripts and tests parse them: keys and units are stable).
 // Every string from the wire goes through dive::node::sanitized (invalid UTF-8 bytes become '?'):
 // nlohmann::json throws on invalid UTF-8 at dump(), and a peer's string<N> may lack its NUL.
-// An event whose mode or reason is not an enumerator is skipped (dive::node::invalid_reason).
+// An event whose mode or reason is not an enumerator is skipped (dive::node::invalid_reason); the names
+// are the supervisor's (supervision/mode.hpp), which names any other value "UNKNOWN(<value>)".
 #include <cstdint>
 #include <nlohmann/json.hpp>
 
 #include "dds/dive_topics.hpp"
 
 namespace dive::divectl {
-
-inline constexpr const char* kModes[] = {"NOMINAL", "BACKUP", "SAFE"};
-inline constexpr const char* kReasons[] = {
-    "NONE",           "STATE_DEADLINE", "COMMAND_DEADLINE", "LIVELINESS_LOST", "SATURATION",
-    "TRACKING_ERROR", "PREDICTION_ERROR", "ESTIMATE_PINNED", "NON_FINITE",     "OPERATING_LIMIT",
-    "OPERATOR_RESUME", "RECOVERED",     "TIME_RESET"};
 
 // Angles in degrees, the rest in SI as on the wire.
 nlohmann::json state_json(const dive_VehicleState& s);

@@ -11,6 +11,7 @@
 #include "node/wire.hpp"
 #include "output.hpp"
 #include "session.hpp"
+#include "supervision/mode.hpp"
 
 namespace dive::divectl {
 
@@ -40,8 +41,10 @@ int watch_command(const node::CommonOptions& o, const WatchArgs& a) {
     ws.wait(std::chrono::milliseconds(500));
     for (const auto& e : event_reader.take()) {
       if (node::sanitized(e.vehicle_id) != o.vehicle_id || !node::invalid_reason(e).empty()) continue;
-      mode = kModes[e.mode];
-      if (!a.json) std::printf("-- watchdog: %s (%s) %s\n", mode.c_str(), kReasons[e.reason], node::sanitized(e.detail).c_str());
+      mode = supervision::mode_name(e.mode);
+      if (!a.json)
+        std::printf("-- watchdog: %s (%s) %s\n", mode.c_str(), supervision::reason_name(e.reason).c_str(),
+                    node::sanitized(e.detail).c_str());
     }
     for (const auto& p : plant_status_reader.take())
       if (node::sanitized(p.vehicle_id) == o.vehicle_id) source = node::sanitized(p.command_source);

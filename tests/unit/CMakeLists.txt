@@ -56,6 +56,11 @@ if(TARGET dive_node)
   target_link_libraries(wire_validation_test PRIVATE dive_node GTest::gtest_main)
   gtest_discover_tests(wire_validation_test)
 
+  # The one table of mode and reason names (supervision/mode.hpp) against the IDL's enumerators.
+  add_executable(mode_names_test mode_names_test.cpp)
+  target_link_libraries(mode_names_test PRIVATE dive_node GTest::gtest_main)
+  gtest_discover_tests(mode_names_test)
+
   # Issue 11: qos.yaml through the one config reader, and the checks across config files at load.
   add_executable(config_cross_test config_cross_test.cpp)
   target_link_libraries(config_cross_test PRIVATE dive_node GTest::gtest_main)
