@@ -7,6 +7,8 @@
 
 #include "control/command_generator.hpp"
 #include "model/dive_plane_model.hpp"
+#include "model/plant_params.hpp"
+#include "model/units.hpp"
 
 namespace dive::control {
 
@@ -16,7 +18,9 @@ struct BackupParams {
   double max_plane_rad = 0.5;
   double design_dt_s = 0.02;       // control period the gain is designed for
   CommandGeneratorParams reference{0.05, 1.0, 0.05, 1.0};  // slower than the L1 reference
-  double plane_limit_rad = 0.5236;
+  // Where the planes saturate: the one plane limit, plant.yaml plant.plane_limit_deg (the watchdog's
+  // config loader sets it from there); by default the plant's default limit.
+  double plane_limit_rad = model::rad_from_deg(model::PlantParams{}.plane_limit_deg);
 
   [[nodiscard]] std::string validate() const;
 };

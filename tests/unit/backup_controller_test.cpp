@@ -44,3 +44,20 @@ TEST(ReferenceModelResponse, CriticallyDampedStepResponse) {
   for (int k = 0; k < 3000; ++k) m.step(10.0, 0.01);  // 30 s
   EXPECT_NEAR(m.depth(), 10.0 * (1.0 - 4.0 * std::exp(-3.0)), 0.01);
 }
+
+TEST(BackupController, PlanesSaturateAtTheGivenPlaneLimit) {
+  // The vehicle 50 ft off a reference that stays put: the law asks for far more than 10 deg of plane
+  // (its gain is designed for 0.5 rad per 2 ft of depth error); both planes stop at the limit given.
+  const model::DivePlaneModel plant(model::PlantParams{});
+  control::BackupParams p;
+  p.plane_limit_rad = 10.0 * M_PI / 180.0;
+  control::BackupController backup(p, plant);
+  backup.track_from({0, 0, 0, 0.0}, 0.0);
+  const auto u = backup.update({0, 0, 0, 50.0}, 0.0, 0.02);
+  EXPECT_DOUBLE_EQ(std::abs(u.bow_rad), p.plane_limit_rad);
+  EXPECT_DOUBLE_EQ(std::abs(u.stern_rad), p.plane_limit_rad);
+}
+
+TEST(BackupController, DefaultPlaneLimitIsThePlantsDefault) {
+  EXPECT_NEAR(control::BackupParams{}.plane_limit_rad, 30.0 * M_PI / 180.0, 1e-15);  // plant.yaml: 30 deg
+}
