@@ -26,6 +26,12 @@ add_library(dive_config
 target_include_directories(dive_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dive_config PUBLIC dive_core yaml-cpp)
 
+# Default config lookup (node/install_paths.hpp), no DDS: dive-sim uses it as the services do. The source
+# tree's config/ is baked in for binaries run from the build tree.
+add_library(dive_paths node/install_paths.cpp)
+target_include_directories(dive_paths PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(dive_paths PRIVATE DIVE_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+
 if(DIVE_BUILD_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dds/CMakeLists.txt)
   add_subdirectory(dds)
 endif()
@@ -33,13 +39,10 @@ endif()
 # Service edge: wire adapters and service settings (needs the generated IDL types).
 if(TARGET dive_dds)
   add_library(dive_node node/wire.cpp node/service_config.cpp node/cli_options.cpp node/heartbeat.cpp
-    node/install_paths.cpp node/version.cpp)
+    node/version.cpp)
   target_include_directories(dive_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   # --version (node/version.cpp): the header with the git revision, rewritten at every build when it changes.
   target_include_directories(dive_node PRIVATE ${DIVE_BUILD_INFO_DIR})
   add_dependencies(dive_node dive_build_info)
-  # Default config lookup (node/install_paths.cpp): the source tree's config/, for binaries run from the build tree.
-  set_property(SOURCE node/install_paths.cpp APPEND PROPERTY
-    COMPILE_DEFINITIONS DIVE_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
-  target_link_libraries(dive_node PUBLIC dive_core dive_config dive_dds spdlog::spdlog CLI11::CLI11)
+  target_link_libraries(dive_node PUBLIC dive_core dive_config dive_paths dive_dds spdlog::spdlog CLI11::CLI11)
 endif()

@@ -11,6 +11,7 @@
 
 #include "config/config_loader.hpp"
 #include "model/units.hpp"
+#include "node/install_paths.hpp"
 #include "sim/reproduction.hpp"
 
 namespace {
@@ -19,7 +20,7 @@ constexpr int kExitUsage = 2;
 using dive::model::kDegPerRad;
 
 struct RunOptions {
-  std::string config_dir = "config";
+  std::string config_dir;  // main sets the located default (node/install_paths.hpp)
   std::optional<double> initial_depth_ft, depth_ft, au, gamma, omega, command_omega, disturbance, duration_s, dt_s, substep_s,
       noise_sample_s;
   std::optional<std::uint64_t> seed;
@@ -144,8 +145,15 @@ int reproduce_command(const std::string& config_dir, const std::string& out_path
 int main(int argc, char** argv) {
   CLI::App app{"dive-sim: batch closed-loop simulation of the L1 dive-plane autopilot (Lee & Singh 2014)"};
   app.require_subcommand(1);
+  // Before or after the subcommand alike, as in the other programs (node/cli_options.hpp).
+  app.fallthrough();
+  app.footer("Config directory: --config > DIVE_CONFIG > <exe dir>/../share/dive/config > the build's source "
+             "config/ > ./config");
   RunOptions o;
-  app.add_option("--config", o.config_dir, "Directory with plant.yaml and autopilot.yaml")->capture_default_str();
+  o.config_dir = dive::node::default_config_dir();
+  app.add_option("--config", o.config_dir, "Directory with plant.yaml and autopilot.yaml")
+      ->envname("DIVE_CONFIG")
+      ->capture_default_str();
 
   auto* run = app.add_subcommand("run", "Simulate one depth manoeuvre and print its metrics");
   run->add_option("--depth-ft", o.depth_ft, "Target depth h* (ft)")->check(kPositive);
