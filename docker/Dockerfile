@@ -35,7 +35,13 @@ COPY idl/ idl/
 COPY services/ services/
 
 ARG DIVE_CMAKE_ARGS=""
-RUN cmake --preset default -DDIVE_BUILD_TESTS=OFF -DDIVE_BUILD_BENCH=OFF ${DIVE_CMAKE_ARGS} \
+# --version's git revision: the context has no .git (.dockerignore), so whatever builds the image passes
+# it in (docker-compose.yml from DIVE_GIT_REVISION; by hand:
+#   docker build --build-arg DIVE_GIT_REVISION="$(git describe --always --dirty --abbrev=12 --exclude='*')" ...).
+# Empty: the binaries say "(git unknown)". A new revision rebuilds the C++: it is compiled into every binary.
+ARG DIVE_GIT_REVISION=""
+RUN cmake --preset default -DDIVE_BUILD_TESTS=OFF -DDIVE_BUILD_BENCH=OFF -DDIVE_GIT_REVISION="${DIVE_GIT_REVISION}" \
+          ${DIVE_CMAKE_ARGS} \
  && cmake --build --preset default
 
 # Not read by the compile: copied after it, so editing config/ or docker/ does not rebuild the C++.

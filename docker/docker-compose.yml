@@ -39,6 +39,10 @@ x-dive-build: &dive-build
   context: ..
   dockerfile: docker/Dockerfile
   network: host              # builds reach the apt mirror through the host network
+  args:
+    # --version's git revision (the build context has no .git); empty: "(git unknown)".
+    # DIVE_GIT_REVISION=$(git describe --always --dirty --abbrev=12 --exclude='*') docker-compose ... build
+    DIVE_GIT_REVISION: ${DIVE_GIT_REVISION:-}
 
 # Where the keystore is inside every container; each enclave directory below it is its own volume.
 x-keystore-env: &keystore-env

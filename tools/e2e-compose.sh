@@ -11,4 +11,9 @@ for arg in "$@"; do
     *) args+=("$arg") ;;
   esac
 done
+# The image's --version revision (docker-compose.yml build arg): the same text a host build prints.
+if [[ -z ${DIVE_GIT_REVISION:-} ]]; then
+  DIVE_GIT_REVISION="$(git -C "$root" describe --always --dirty --abbrev=12 --exclude='*' 2>/dev/null || true)"
+  export DIVE_GIT_REVISION
+fi
 exec /usr/bin/python3 -m pytest -q -s -rs -p no:cacheprovider "$root/tests/e2e/test_compose.py" "${args[@]}"
