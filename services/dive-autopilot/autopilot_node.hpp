@@ -22,6 +22,7 @@
 #include "node/cli_options.hpp"
 #include "node/heartbeat.hpp"
 #include "node/service_config.hpp"
+#include "node/vehicle_dds.hpp"
 #include "node/wire.hpp"
 
 namespace dive::autopilot {
@@ -50,13 +51,7 @@ class AutopilotNode {
   control::DepthAutopilot autopilot_;
   node::WireLimits wire_limits_;
 
-  dds::QosProfiles qos_;
-  dds::Participant participant_;
-  dds::Topic<dive_VehicleState> state_topic_;
-  dds::Topic<dive_HydroplaneCommand> command_topic_;
-  dds::Topic<dive_DepthReference> reference_topic_;
-  dds::Topic<dive_AutopilotStatus> status_topic_;
-  dds::Topic<dive_SupervisorEvent> mode_topic_;
+  node::VehicleDds dds_;
   dds::Reader<dive_SupervisorEvent> mode_reader_;
   dds::Reader<dive_VehicleState> state_reader_;
   dds::Reader<dive_DepthReference> reference_reader_;

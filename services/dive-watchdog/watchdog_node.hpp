@@ -32,6 +32,7 @@
 #include "dds/writer.hpp"
 #include "node/cli_options.hpp"
 #include "node/service_config.hpp"
+#include "node/vehicle_dds.hpp"
 #include "node/wire.hpp"
 #include "supervision/reference_model.hpp"
 #include "supervision/supervisor.hpp"
@@ -71,14 +72,8 @@ class WatchdogNode {
   supervision::ReferenceModelResponse envelope_;
   model::PlaneAngles safe_;
 
-  dds::QosProfiles qos_;
-  dds::Participant participant_;
-  dds::Topic<dive_VehicleState> state_topic_;
-  dds::Topic<dive_HydroplaneCommand> command_topic_;
-  dds::Topic<dive_DepthReference> reference_topic_;
-  dds::Topic<dive_AutopilotStatus> status_topic_;
-  dds::Topic<dive_SupervisorEvent> event_topic_;
-  dds::Topic<dive_OperatorRequest> request_topic_;
+  node::VehicleDds dds_;
+  dds::Topic<dive_OperatorRequest> request_topic_;  // the watchdog's alone: operator resume requests
   dds::Reader<dive_VehicleState> state_reader_;
   dds::Reader<dive_AutopilotStatus> status_reader_;
   dds::Reader<dive_OperatorRequest> request_reader_;
