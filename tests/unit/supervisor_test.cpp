@@ -22,6 +22,20 @@ SupervisorParams params() {
 
 SupervisorInputs healthy() { return SupervisorInputs{}; }
 
+// The autopilot's liveliness lost (a dead process), the rest healthy.
+SupervisorInputs autopilot_dead() {
+  SupervisorInputs in = healthy();
+  in.autopilot_alive = false;
+  return in;
+}
+
+// The operator's resume request (divectl resume) on otherwise healthy inputs.
+SupervisorInputs operator_resume() {
+  SupervisorInputs in = healthy();
+  in.operator_resume = true;
+  return in;
+}
+
 // Runs the supervisor at 50 Hz from t0 to t1 with the given inputs; returns the last decision.
 SupervisorDecision run(Supervisor& s, double& t, double until, const SupervisorInputs& in) {
   SupervisorDecision d;
@@ -155,9 +169,7 @@ TEST(Supervisor, SignalHoveringBetweenClearAndTripDoesNotFlap) {
 TEST(Supervisor, RecoveryWaitsForABumplessHandBack) {
   Supervisor s(params());
   double t = 0.0;
-  SupervisorInputs dead = healthy();
-  dead.autopilot_alive = false;
-  run(s, t, 1.0, dead);
+  run(s, t, 1.0, autopilot_dead());
   SupervisorInputs jumpy = healthy();
   jumpy.command_gap_rad = 0.1;  // 5.7 deg > 2 deg
   auto d = run(s, t, 30.0, jumpy);
@@ -174,9 +186,7 @@ TEST(Supervisor, OneQuietSampleAmongPlaneWorkIsNoHandBack) {
   // back at the first quiet sample (a 5.7 deg bump one step later); the filtered gap stays at ~5 deg.
   Supervisor s(params());
   double t = 0.0;
-  SupervisorInputs dead = healthy();
-  dead.autopilot_alive = false;
-  run(s, t, 1.0, dead);
+  run(s, t, 1.0, autopilot_dead());
   SupervisorInputs in = healthy();
   for (int k = 0; t < 120.0; ++k, t += 0.02) {
     in.command_gap_rad = k % 10 == 0 ? 0.0 : 0.1;
@@ -191,9 +201,7 @@ TEST(Supervisor, GapNoiseBelowTheStepHandsBackPromptly) {
   // after recovery_s (+ clear hold), not minutes later.
   Supervisor s(params());
   double t = 0.0;
-  SupervisorInputs dead = healthy();
-  dead.autopilot_alive = false;
-  run(s, t, 1.0, dead);
+  run(s, t, 1.0, autopilot_dead());
   SupervisorInputs in = healthy();
   double back_at = -1.0;
   for (int k = 0; t < 60.0 && back_at < 0.0; ++k, t += 0.02) {
@@ -294,14 +302,10 @@ TEST(Supervisor, OperatorAckRequiredWhenConfigured) {
   p.require_operator_ack = true;
   Supervisor s(p);
   double t = 0.0;
-  SupervisorInputs dead = healthy();
-  dead.autopilot_alive = false;
-  run(s, t, 1.0, dead);
+  run(s, t, 1.0, autopilot_dead());
   auto d = run(s, t, 60.0, healthy());
   EXPECT_EQ(d.mode, Mode::Backup);
-  SupervisorInputs resume = healthy();
-  resume.operator_resume = true;
-  d = s.update(t, resume);
+  d = s.update(t, operator_resume());
   EXPECT_EQ(d.mode, Mode::Nominal);
   EXPECT_EQ(d.reason, Reason::OperatorResume);
 }
@@ -320,9 +324,7 @@ TEST(Supervisor, RepeatedFaultsLatchBackupUntilResume) {
   run(s, t, t + 3.0, diverging);
   auto d = run(s, t, t + 60.0, healthy());
   EXPECT_EQ(d.mode, Mode::Backup) << "third fault: latched";
-  SupervisorInputs resume = healthy();
-  resume.operator_resume = true;
-  EXPECT_EQ(s.update(t, resume).mode, Mode::Nominal);
+  EXPECT_EQ(s.update(t, operator_resume()).mode, Mode::Nominal);
 }
 
 TEST(Supervisor, LostStateGoesSafeAndTheBackupDrivesOnceStatesReturn) {
@@ -359,9 +361,7 @@ TEST(Supervisor, SafeForAnExceededLimitOnlyAnOperatorLeaves) {
   ASSERT_EQ(d.mode, Mode::Safe);
   d = run(s, t, t + 60.0, healthy());
   EXPECT_EQ(d.mode, Mode::Safe);
-  SupervisorInputs resume = healthy();
-  resume.operator_resume = true;
-  EXPECT_EQ(s.update(t, resume).mode, Mode::Backup);
+  EXPECT_EQ(s.update(t, operator_resume()).mode, Mode::Backup);
 }
 
 TEST(Supervisor, TimeResetRestartsInBackupWithoutCountingAFault) {
