@@ -1,5 +1,22 @@
 # Each test links only the library it tests.
-add_executable(core_unit_test
+#   dive_add_gtest(<name> <source>... [LINK <library>...] [DEFINITIONS <definition>...]
+#                  [PROPERTIES <property> <value>...])
+# builds the gtest program <name> (with gtest_main) and discovers its tests into ctest.
+function(dive_add_gtest name)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "LINK;DEFINITIONS;PROPERTIES")
+  add_executable(${name} ${arg_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE ${arg_LINK} GTest::gtest_main)
+  if(arg_DEFINITIONS)
+    target_compile_definitions(${name} PRIVATE ${arg_DEFINITIONS})
+  endif()
+  if(arg_PROPERTIES)
+    gtest_discover_tests(${name} PROPERTIES ${arg_PROPERTIES})
+  else()
+    gtest_discover_tests(${name})
+  endif()
+endfunction()
+
+dive_add_gtest(core_unit_test
   projection_test.cpp
   command_generator_test.cpp
   lyapunov_test.cpp
@@ -14,25 +31,16 @@ add_executable(core_unit_test
   awake_clock_test.cpp
   depth_autopilot_test.cpp
   world_test.cpp
-)
-target_link_libraries(core_unit_test PRIVATE dive_core GTest::gtest_main)
-gtest_discover_tests(core_unit_test)
+  LINK dive_core)
 
 # The plant's command protocol (node/plant_protocol.hpp): header-only and pure, no DDS to link.
-add_executable(plant_protocol_test plant_protocol_test.cpp)
+dive_add_gtest(plant_protocol_test plant_protocol_test.cpp)
 target_include_directories(plant_protocol_test PRIVATE ${PROJECT_SOURCE_DIR}/common)
-target_link_libraries(plant_protocol_test PRIVATE GTest::gtest_main)
-gtest_discover_tests(plant_protocol_test)
 
-add_executable(config_test config_test.cpp)
-target_link_libraries(config_test PRIVATE dive_config GTest::gtest_main)
-target_compile_definitions(config_test PRIVATE DIVE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
-gtest_discover_tests(config_test)
+dive_add_gtest(config_test config_test.cpp LINK dive_config DEFINITIONS DIVE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 
 # Closed loop against the paper's tables (the numbers are the paper's, not ours).
-add_executable(paper_tables_test paper_tables_test.cpp)
-target_link_libraries(paper_tables_test PRIVATE dive_core GTest::gtest_main)
-gtest_discover_tests(paper_tables_test PROPERTIES TIMEOUT 600)
+dive_add_gtest(paper_tables_test paper_tables_test.cpp LINK dive_core PROPERTIES TIMEOUT 600)
 
 # dive-sim refuses bad input with exit code 2 and runs nothing.
 foreach(bad "--dt-s=0" "--dt-s=-0.01" "--au=nan" "--au=0" "--depth-ft=inf" "--bogus-flag")
@@ -47,32 +55,22 @@ add_test(NAME dive_sim_json_keys COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:di
 
 # Heartbeat for container healthchecks (node/heartbeat.hpp): pure parts and the atomic file.
 if(TARGET dive_node)
-  add_executable(heartbeat_test heartbeat_test.cpp)
-  target_link_libraries(heartbeat_test PRIVATE dive_node GTest::gtest_main)
-  gtest_discover_tests(heartbeat_test)
+  dive_add_gtest(heartbeat_test heartbeat_test.cpp LINK dive_node)
 
   # Wire validation of every received field (node/wire.hpp): pure functions on IDL samples.
-  add_executable(wire_validation_test wire_validation_test.cpp)
-  target_link_libraries(wire_validation_test PRIVATE dive_node GTest::gtest_main)
-  gtest_discover_tests(wire_validation_test)
+  dive_add_gtest(wire_validation_test wire_validation_test.cpp LINK dive_node)
 
   # The one table of mode and reason names (supervision/mode.hpp) against the IDL's enumerators.
-  add_executable(mode_names_test mode_names_test.cpp)
-  target_link_libraries(mode_names_test PRIVATE dive_node GTest::gtest_main)
-  gtest_discover_tests(mode_names_test)
+  dive_add_gtest(mode_names_test mode_names_test.cpp LINK dive_node)
 
   # Issue 11: qos.yaml through the one config reader, and the checks across config files at load.
-  add_executable(config_cross_test config_cross_test.cpp)
-  target_link_libraries(config_cross_test PRIVATE dive_node GTest::gtest_main)
-  target_compile_definitions(config_cross_test PRIVATE DIVE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
-  gtest_discover_tests(config_cross_test)
+  dive_add_gtest(config_cross_test config_cross_test.cpp LINK dive_node
+                 DEFINITIONS DIVE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 
   # Options every program shares: global options after a subcommand, config lookup, --version, --help's env.
-  add_executable(cli_options_test cli_options_test.cpp)
-  target_link_libraries(cli_options_test PRIVATE dive_node GTest::gtest_main)
-  target_compile_definitions(cli_options_test PRIVATE DIVE_TEST_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
+  dive_add_gtest(cli_options_test cli_options_test.cpp LINK dive_node
+                 DEFINITIONS DIVE_TEST_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
                              DIVE_TEST_PROJECT_VERSION="${PROJECT_VERSION}")
-  gtest_discover_tests(cli_options_test)
 endif()
 
 # Issue 11: a bad value in any config file, qos.yaml included, or a check across files that fails, stops
