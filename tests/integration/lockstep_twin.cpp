@@ -28,6 +28,7 @@
 #include "node/wire.hpp"
 #include "reference_gate.hpp"
 #include "sim/closed_loop.hpp"
+#include "test_program.hpp"
 
 namespace {
 namespace dds = dive::dds;
@@ -106,10 +107,8 @@ int record(const dive::node::CommonOptions& o, std::uint64_t steps, double timeo
 
 int main(int argc, char** argv) {
   CLI::App app{"lockstep_twin: one case in batch and over DDS, plane histories bit for bit"};
-  app.require_subcommand(1);
   dive::node::CommonOptions common;
-  dive::node::add_common_options(app, common);
-  common.log_level = "warn";
+  dive::test_program::add_options(app, common);
   std::uint64_t steps = 0;
   double target_m = 0.0, timeout_s = 120.0;
   std::optional<double> disturbance;
@@ -122,13 +121,7 @@ int main(int argc, char** argv) {
   auto* record_cmd = app.add_subcommand("record", "Record a DDS run's plane history");
   record_cmd->add_option("--steps", steps, "Plant steps")->required();
   record_cmd->add_option("--timeout-s", timeout_s, "Discovery and recording timeout")->check(CLI::PositiveNumber);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? kOk : kUsage;
-  }
-  dive::node::apply_logging(common);
+  if (const auto rc = dive::test_program::parse(app, common, argc, argv, kUsage)) return *rc;
   try {
     if (*batch_cmd) return batch(common.config_dir, steps, target_m, disturbance, seed);
     return record(common, steps, timeout_s);

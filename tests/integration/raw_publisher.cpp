@@ -26,6 +26,7 @@
 #include "dds/waitset.hpp"
 #include "dds/writer.hpp"
 #include "node/cli_options.hpp"
+#include "test_program.hpp"
 
 namespace {
 namespace dds = dive::dds;
@@ -133,10 +134,8 @@ int publish_commands(const dive::node::CommonOptions& o, double bow, double ster
 
 int main(int argc, char** argv) {
   CLI::App app{"raw_publisher: publish malformed samples for the integration tests"};
-  app.require_subcommand(1);
   dive::node::CommonOptions common;
-  dive::node::add_common_options(app, common);
-  common.log_level = "warn";
+  dive::test_program::add_options(app, common);
   double timeout_s = 10.0;
   app.add_option("--timeout-s", timeout_s, "Discovery / acknowledgement / state timeout")->check(CLI::PositiveNumber);
 
@@ -155,13 +154,7 @@ int main(int argc, char** argv) {
   cmd->add_option("--stern", stern_text, "Stern plane angle in rad (nan, inf, -inf accepted)");
   cmd->add_option("--count", count, "Number of commands, one per new plant state")->check(CLI::Range(1, 100000));
   cmd->add_option("--source-id", source_id, "source_id field")->capture_default_str();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? kOk : kUsage;
-  }
-  dive::node::apply_logging(common);
+  if (const auto rc = dive::test_program::parse(app, common, argc, argv, kUsage)) return *rc;
   // An authenticated but malformed writer: the identity whose permission covers the topic it writes.
   if (const int rc = dive::node::check_security(common, *cmd ? "autopilot" : "operator", "raw_publisher")) return rc;
   const auto timeout = std::chrono::duration_cast<dds::Duration>(std::chrono::duration<double>(timeout_s));
