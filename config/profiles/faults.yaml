@@ -25,8 +25,10 @@ faults:
     - {at_s: 1650, action: pause, target: dive-record, for_wall_s: 0.1}
 pass:
   max_detection_s: 1.0
-  max_settled_error_m: 1.0    # a mid-dive kill leaves the backup's slower reference to finish the dive:
-                              # 0.40-0.66 m 200 s after the command in 6 runs (where the fault lands varies)
+  max_settled_error_m: 1.0    # 200 s after each command, and after each mission re-send to a restarted
+                              # autopilot (it starts a new reference from where the vehicle is: a mid-dive
+                              # restart overshoots up to 1.3 m while it arrests the descent; the summary's
+                              # max_error_settle_after_command_m shows it: 0.8-1.08 m after issue 11)
   max_pitch_deg: 2.0
   final_mode: NOMINAL
   max_backup_fraction: 0.15

@@ -74,3 +74,20 @@ def test_fault_time_is_the_recorded_vehicle_time_at_injection():
     faults = [{"target": "dive-autopilot", "sim_time_s": 37.0, "wall_ns": 1500}]
     got = rec.fault_times_from_recording(faults, recv_ns, sim_s, 10.0)
     assert got == [{"target": "dive-autopilot", "sim_time_s": 40.02, "watch_sim_time_s": 37.0}]
+
+
+def test_a_mission_resend_is_a_repeated_request_id_on_the_states_clock():
+    refs = [{"recv_ns": "100", "request_id": "7", "target_depth_m": "29.144"},
+            {"recv_ns": "500", "request_id": "9", "target_depth_m": "20"},
+            {"recv_ns": "350", "request_id": "7", "target_depth_m": "29.144"}]  # the watchdog's re-send
+    recv_ns, sim_s = [0, 100, 200, 300, 400, 500], [0.0, 1.0, 2.0, 3.0, 4.0, 5.0]
+    assert rec.mission_resends(refs, recv_ns, sim_s) == [(4.0, 29.144)]
+
+
+def test_settling_counts_again_from_a_resend_to_a_restarted_autopilot():
+    # Command at 0 s to 10 m; the autopilot restarts and gets the mission again at 150 s, overshooting
+    # 1.2 m at 210 s. From the command alone that counts; from the re-send it is still settling.
+    sim = [0.0, 100.0, 150.0, 210.0, 360.0]
+    depth = [0.0, 8.0, 9.5, 11.2, 10.05]
+    assert rec.worst_settled_error(sim, depth, [(0.0, 10.0)], 200.0) == pytest.approx(1.2)
+    assert rec.worst_settled_error(sim, depth, sorted([(0.0, 10.0), (150.0, 10.0)]), 200.0) == pytest.approx(0.05)

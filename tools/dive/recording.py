@@ -115,6 +115,21 @@ def worst_settled_error(sim_s, depth_m, schedule, settle_after_s):
     return worst
 
 
+def mission_resends(references, recv_ns, sim_s):
+    """(sim time, target) of each mission re-send in a depth_reference recording: a request id seen before.
+    The watchdog re-sends the mission only to an autopilot that has none (a restarted one), which starts
+    a new reference from where the vehicle is: the settle time counts again from there. recv_ns/sim_s
+    are the states' (sorted), to put the re-send on the simulated clock."""
+    seen, out = set(), []
+    for r in sorted(references, key=lambda r: int(r["recv_ns"])):
+        if r["request_id"] in seen:
+            k = bisect.bisect_left(recv_ns, int(r["recv_ns"]))
+            if k < len(sim_s):
+                out.append((sim_s[k], float(r["target_depth_m"])))
+        seen.add(r["request_id"])
+    return out
+
+
 def rms_rate_degps(sim_s, angle_rad):
     """RMS of the angle's rate between samples (deg/s); samples whose time does not advance are skipped."""
     sq, n = 0.0, 0
@@ -139,6 +154,10 @@ def analyse(run_dir, profile, t0, end, schedule):
     mode_time, entries, final_mode = time_in_mode(timeline, t0, end)
     settle = profile.get("pass", {}).get("settle_after_s", 200.0)
     depth = [float(r["depth_m"]) for r in states]
+    # The reference the vehicle flies: each command, and each re-send to a restarted autopilot.
+    refs_path = os.path.join(rec, "depth_reference.csv")
+    resends = mission_resends(read_csv(refs_path), recv, sim) if os.path.exists(refs_path) else []
+    flown = sorted(schedule + resends)
     pitch = [abs(math.degrees(float(r["pitch_rad"]))) for r in states]
     reliable = [x for x in record if x["topic"] != "dive/hydroplane_command"]
     plant = plant_counters(rec)
@@ -147,7 +166,10 @@ def analyse(run_dir, profile, t0, end, schedule):
                  for key in ("bow_applied_rad", "stern_applied_rad")}
     return {
         "samples": len(states), "simulated_s": round(end - t0, 1),
-        "max_settled_error_m": round(worst_settled_error(sim, depth, schedule, settle), 4),
+        "max_settled_error_m": round(worst_settled_error(sim, depth, flown, settle), 4),
+        # Informational: counted from the commands alone, a mid-dive restart's overshoot shows here.
+        "max_error_settle_after_command_m": round(worst_settled_error(sim, depth, schedule, settle), 4),
+        "mission_resends": len(resends),
         "max_pitch_deg": round(max(pitch), 4),
         "plane_rate_rms_degps": plane_rms,
         "min_depth_m": round(min(depth), 3), "max_depth_m": round(max(depth), 3),
