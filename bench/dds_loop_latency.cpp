@@ -9,6 +9,12 @@
 //   DIVE_DOMAIN=42 dive-autopilot &   # same domain, vehicle and config
 //   dds_loop_latency --domain 42 --rate-hz 100 --samples 3000
 //
+// With --vehicles (issue 12) it plays one plant per vehicle: every period it writes one state per
+// vehicle (in list order, one burst) and matches each command to its (vehicle, step); the figures
+// cover every vehicle's steps. A fleet autopilot under test serves the same list:
+//   dive-autopilot --domain 42 --vehicles sub1..sub50 &
+//   dds_loop_latency --domain 42 --vehicles sub1..sub50 --rate-hz 50 --samples 1000
+//
 // Also splits the round trip in two legs with the wall clock (same host, so one clock): state
 // stamp_ns -> the command's stamp_ns (delivery to the autopilot, its wake-up and the law update)
 // and command stamp_ns -> receipt here (delivery back).
@@ -24,6 +30,8 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "dds/dive_topics.hpp"
@@ -34,6 +42,7 @@
 #include "dds/writer.hpp"
 #include "node/cli_options.hpp"
 #include "node/plant_link.hpp"
+#include "node/realtime.hpp"
 
 namespace {
 namespace dds = dive::dds;
@@ -71,6 +80,8 @@ int main(int argc, char** argv) {
   try {
     const auto qos = dds::load_qos_profiles(common.config_dir + "/qos.yaml");
     dive::node::PlantLink link(dive::node::make_participant(common), qos);
+    // --realtime: as the plant it stands in for (services.yaml realtime.plant), so both ends are alike.
+    if (const int rc = dive::node::enter_realtime(common, "plant", "dds_loop_latency")) return rc;
     auto& state_writer = link.state_writer;
     auto& command_reader = link.command_reader;
     const auto discovery = std::chrono::duration_cast<dds::Duration>(std::chrono::duration<double>(discovery_s));
@@ -88,12 +99,16 @@ int main(int argc, char** argv) {
     dds::ShutdownSignal shutdown(waitset);
 
     const std::size_t total = static_cast<std::size_t>(warmup) + static_cast<std::size_t>(samples);
-    std::vector<Clock::time_point> written(total);
-    std::vector<std::int64_t> stamped(total);
-    std::vector<std::optional<double>> latency_us(total);
-    std::vector<double> leg_out_us(total), leg_back_us(total);
+    const auto& vehicles = common.vehicle_ids;
+    std::unordered_map<std::string, std::size_t> vehicle_index;
+    for (std::size_t v = 0; v < vehicles.size(); ++v) vehicle_index.emplace(vehicles[v], v);
+    // Indexed [vehicle * total + step].
+    const std::size_t slots = vehicles.size() * total;
+    std::vector<Clock::time_point> written(slots);
+    std::vector<std::int64_t> stamped(slots);
+    std::vector<std::optional<double>> latency_us(slots);
+    std::vector<double> leg_out_us(slots), leg_back_us(slots);
     dive_VehicleState st{};
-    dds::set_string(st.vehicle_id, common.vehicle_id);
     const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / rate_hz));
 
     std::size_t sent = 0, answered = 0, late_or_foreign = 0;
@@ -105,54 +120,62 @@ int main(int argc, char** argv) {
         st.step = sent;
         st.sim_time_s = static_cast<double>(sent) / rate_hz;
         st.seq = sent + 1;
-        st.stamp_ns = dds::wall_clock_ns();
-        stamped[sent] = st.stamp_ns;
-        written[sent] = Clock::now();
-        state_writer.write(st);
+        for (std::size_t v = 0; v < vehicles.size(); ++v) {
+          dds::set_string(st.vehicle_id, vehicles[v]);
+          st.stamp_ns = dds::wall_clock_ns();
+          stamped[v * total + sent] = st.stamp_ns;
+          written[v * total + sent] = Clock::now();
+          state_writer.write(st);
+        }
         ++sent;
         next += period;  // absolute schedule; an overrun sends the next one at once
         if (sent == total) drain_until = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                                             std::chrono::duration<double>(drain_s));
         now = Clock::now();
       }
-      if (answered == total || (drain_until && now >= *drain_until)) break;
+      if (answered == slots || (drain_until && now >= *drain_until)) break;
       const auto wake_at = sent < total ? next : *drain_until;
       if (wake_at > now) waitset.wait(std::chrono::duration_cast<dds::Duration>(wake_at - now));
-      const auto commands = command_reader.take();
+      const auto commands = command_reader.take(256);
       const auto received = Clock::now();
       const auto received_ns = dds::wall_clock_ns();
       for (const auto& c : commands) {
-        if (dds::get_string(c.vehicle_id) != common.vehicle_id || c.step >= sent || latency_us[c.step]) {
+        const auto v = vehicle_index.find(dds::get_string(c.vehicle_id));
+        if (v == vehicle_index.end() || c.step >= sent || latency_us[v->second * total + c.step]) {
           ++late_or_foreign;
           continue;
         }
-        latency_us[c.step] = std::chrono::duration<double, std::micro>(received - written[c.step]).count();
-        leg_out_us[c.step] = static_cast<double>(c.stamp_ns - stamped[c.step]) * 1e-3;
-        leg_back_us[c.step] = static_cast<double>(received_ns - c.stamp_ns) * 1e-3;
+        const std::size_t k = v->second * total + c.step;
+        latency_us[k] = std::chrono::duration<double, std::micro>(received - written[k]).count();
+        leg_out_us[k] = static_cast<double>(c.stamp_ns - stamped[k]) * 1e-3;
+        leg_back_us[k] = static_cast<double>(received_ns - c.stamp_ns) * 1e-3;
         ++answered;
       }
     }
 
     std::vector<double> measured, out, back;
-    measured.reserve(static_cast<std::size_t>(samples));
+    measured.reserve(vehicles.size() * static_cast<std::size_t>(samples));
     std::size_t missing = 0;
-    for (std::size_t k = static_cast<std::size_t>(warmup); k < sent; ++k) {
-      if (latency_us[k]) {
-        measured.push_back(*latency_us[k]);
-        out.push_back(leg_out_us[k]);
-        back.push_back(leg_back_us[k]);
-      } else {
-        ++missing;
+    for (std::size_t v = 0; v < vehicles.size(); ++v)
+      for (std::size_t step = static_cast<std::size_t>(warmup); step < sent; ++step) {
+        const std::size_t k = v * total + step;
+        if (latency_us[k]) {
+          measured.push_back(*latency_us[k]);
+          out.push_back(leg_out_us[k]);
+          back.push_back(leg_back_us[k]);
+        } else {
+          ++missing;
+        }
       }
-    }
-    missing += total - sent;
+    missing += vehicles.size() * (total - sent);
     std::sort(measured.begin(), measured.end());
     std::sort(out.begin(), out.end());
     std::sort(back.begin(), back.end());
     double mean = 0.0;
     for (double v : measured) mean += v;
     if (!measured.empty()) mean /= static_cast<double>(measured.size());
-    const double p50 = percentile(measured, 50), p90 = percentile(measured, 90), p99 = percentile(measured, 99);
+    const double p50 = percentile(measured, 50), p90 = percentile(measured, 90), p99 = percentile(measured, 99),
+                 p99_9 = percentile(measured, 99.9);
     const double lo = measured.empty() ? std::nan("") : measured.front();
     const double hi = measured.empty() ? std::nan("") : measured.back();
 
@@ -162,13 +185,15 @@ int main(int argc, char** argv) {
     std::printf("  legs (wall clock): state -> autopilot's command stamp p50 %.1f us p99 %.1f us; "
                 "command stamp -> received here p50 %.1f us p99 %.1f us\n",
                 percentile(out, 50), percentile(out, 99), percentile(back, 50), percentile(back, 99));
+    if (vehicles.size() > 1) std::printf("  %zu vehicles, one state each per period\n", vehicles.size());
     const nlohmann::json j{{"rate_hz", rate_hz},
+                           {"vehicles", vehicles.size()},
                            {"samples", measured.size()},
                            {"warmup", warmup},
                            {"missing", missing},
                            {"duplicates_or_foreign", late_or_foreign},
                            {"discovery_ms", discovery_ms},
-                           {"latency_us", {{"min", lo}, {"p50", p50}, {"p90", p90}, {"p99", p99}, {"max", hi}, {"mean", mean}}},
+                           {"latency_us", {{"min", lo}, {"p50", p50}, {"p90", p90}, {"p99", p99}, {"p99_9", p99_9}, {"max", hi}, {"mean", mean}}},
                            {"leg_to_autopilot_us", {{"p50", percentile(out, 50)}, {"p99", percentile(out, 99)}}},
                            {"leg_back_us", {{"p50", percentile(back, 50)}, {"p99", percentile(back, 99)}}}};
     std::printf("%s\n", j.dump().c_str());

@@ -9,10 +9,16 @@ add_library(dive_core
   control/l1_autopilot.cpp
   control/backup_controller.cpp
   control/depth_autopilot.cpp
+  control/vehicle_estimator.cpp
+  control/state_estimator.cpp
   supervision/supervisor.cpp
   sim/closed_loop.cpp
   sim/metrics.cpp
   sim/reproduction.cpp
+  sim/batch_watchdog.cpp
+  sim/supervised_loop.cpp
+  sim/robustness.cpp
+  sim/robustness_report.cpp
 )
 target_include_directories(dive_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dive_core PUBLIC Eigen3::Eigen)
@@ -22,6 +28,7 @@ add_library(dive_config
   config/config_loader.cpp
   config/watchdog_config.cpp
   config/environment_config.cpp
+  config/supervised_config.cpp
 )
 target_include_directories(dive_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dive_config PUBLIC dive_core yaml-cpp)
@@ -39,7 +46,7 @@ endif()
 # Service edge: wire adapters and service settings (needs the generated IDL types).
 if(TARGET dive_dds)
   add_library(dive_node node/wire.cpp node/service_config.cpp node/cli_options.cpp node/heartbeat.cpp
-    node/version.cpp node/vehicle_dds.cpp)
+    node/version.cpp node/vehicle_dds.cpp node/fleet.cpp node/realtime.cpp)
   target_include_directories(dive_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   # --version (node/version.cpp): the header with the git revision, rewritten at every build when it changes.
   target_include_directories(dive_node PRIVATE ${DIVE_BUILD_INFO_DIR})

@@ -30,8 +30,28 @@ command_generator:            # eq (33): (s^2 + 2 zeta1 w1 s + w1^2)(s^2 + 2 zet
   omega2_radps: 0.1
   zeta2: 1.0
 
-measurement_filter:           # dive-autopilot: first-order low-pass on each measurement before the law
-  depth_tau_s: 0.0            # 0 = off (the paper assumes perfect measurements). With sensor noise the
-  pitch_tau_s: 0.0            # paper's Gamma = 1000 adapts on the noise: see config/profiles/sensor-noise.yaml
-  depth_rate_tau_s: 0.0       # and docs/soak.md for the measured effect and the settings that cope.
-  pitch_rate_tau_s: 0.0
+estimator:                    # what the law sees of the vehicle (issue 13; docs/soak.md, "Sensor noise")
+  kind: none                  # none: the measurement itself (the paper assumes perfect measurements);
+                              # kalman: a Kalman filter on the nominal model (plant.yaml's plant linearised
+                              # about rest, predicting with the planes the vehicle reports as applied);
+                              # low_pass: the older first-order low-pass per channel (below)
+  low_pass:                   # kind low_pass only: time constant per controller channel, 0 = that channel raw
+    depth_tau_s: 0.0
+    pitch_tau_s: 0.0
+    depth_rate_tau_s: 0.0
+    pitch_rate_tau_s: 0.0
+  kalman:                     # kind kalman only
+    # What the nominal model leaves out, as white accelerations on heave and pitch: here the paper's 1x
+    # sea (plant.yaml disturbance, scale 1) through the nominal model, the values the sensor-noise profile
+    # derives (its comment; tests/unit/estimator_config_test.cpp checks the derivation). Scale them with
+    # the sea's variance. 35x less on heave made the filter trust its model over the sea and trip the
+    # watchdog's prediction-error detector in a soak (docs/soak.md, "The Kalman estimator").
+    heave_accel_density_m2ps3: 3.25e-6          # (m/s^2)^2/Hz = 3.50e-5 ft^2/s^3
+    pitch_accel_density_rad2ps3: 1.93e-12       # (rad/s^2)^2/Hz
+    sensor:                   # the sensors' standard deviations (a pressure gauge, an AHRS, a DVL). The
+                              # plant's emulated sensors are the soak profile's `sensor:` section, which the
+                              # autopilot does not read: a profile shares them with a YAML anchor.
+      depth_noise_std_m: 0.05
+      pitch_noise_std_deg: 0.05
+      heave_noise_std_mps: 0.01
+      pitch_rate_noise_std_degps: 0.02

@@ -30,10 +30,16 @@
     </General>
     <Discovery>
       <!-- A fixed index per process (auto: first free one) gives predictable unicast ports, so
-           the localhost peer list can reach every process on the host. Ports stay below 65535 for
-           domain ids up to 230 with 20 indices. -->
+           the localhost peer list can reach every process on the host. 100, was 20: with 20 the 21st
+           participant on one host failed to start ("Failed to find a free participant index"), which is
+           7 vehicles run as one process per service (issue 12). A fleet process serves many vehicles with
+           one participant (docs/fleet.md), but one-process-per-vehicle deployments and the comparison
+           runs need more. The cost is one SPDP ping per index and peer every SPDP interval (30 s).
+           Unicast port 7400 + 250 * domain + 10 + 2 * index + 1 stays below 65536 for domain ids up to
+           230 (the range the CLI, the permissions and the test domain pool use), and indices up to 119
+           never reach the next domain's ports. -->
       <ParticipantIndex>auto</ParticipantIndex>
-      <MaxAutoParticipantIndex>20</MaxAutoParticipantIndex>
+      <MaxAutoParticipantIndex>100</MaxAutoParticipantIndex>
       <Peers>
         <Peer address="localhost" />
       </Peers>

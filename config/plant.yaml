@@ -16,6 +16,11 @@ plant:
   iy_nd: 5.6867e-4            # I'y, non-dimensional
   plane_limit_deg: 30.0       # hydroplane saturation, both planes
   plane_rate_limit_degps: 0.0 # 0 = none (the paper has none)
+  # Transport delays, 0 = none (the paper has none). Rounded up to whole plant steps (1.5 steps acts as 2;
+  # common/model/transport_delay.hpp). Before the first delayed value arrives the planes hold their
+  # initial angle and the sensors report the initial state (the vehicle at rest before t = 0).
+  actuator_delay_s: 0.0       # a plane command reaches the actuator this much later
+  sensor_delay_s: 0.0         # the state the vehicle reports is this old
   coefficients:               # non-dimensional hydrodynamic derivatives
     z_w: -0.0110
     z_wdot: -0.0075

@@ -60,6 +60,9 @@ profiles:
     max_blocking_s: 0.1
     history: keep_last
     depth: 4
+    writer_depth: 1024         # unacknowledged commands kept for a lagging observer (recorder, divectl watch
+                               # --fleet): measured at 50 vehicles on a loaded machine, depth 4 lost 24
+                               # commands per vehicle to divectl in 24 s, 1024 none (issue 12)
     durability: volatile       # a stale command must never reach a restarted plant
     deadline_s: 0.25
     # manual_by_topic rather than automatic: an automatic writer is kept alive by Cyclone's own

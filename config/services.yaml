@@ -28,3 +28,20 @@ cli:
 security:                     # DDS Security (docs/security.md); --keystore/DIVE_KEYSTORE and --insecure/DIVE_INSECURE override
   keystore: ""                # keystore root made by tools/dive-keystore init DIR; relative = against the cwd; "" = none given
   insecure: false             # true runs WITHOUT DDS Security (anyone on the network can command the vehicle): never aboard
+realtime:                     # only with --realtime / DIVE_REALTIME (docs/realtime.md); refused (exit 2) without CAP_SYS_NICE
+  plant:                      # the vehicle's clock: its period jitter is everyone's, so the highest priority
+    priority: 80              # SCHED_FIFO 1..99 of the loop thread
+    dds_threads_priority: 60  # Cyclone's threads (recv delivers every sample) SCHED_FIFO below the loops; 0: SCHED_OTHER
+                              # (state->command p99 under load 4.2 ms with 0, 0.6 ms with 60: docs/realtime.md)
+    lock_memory: true         # mlockall, malloc never trims (needs CAP_IPC_LOCK or ulimit memlock)
+    prefault_stack_bytes: 262144
+  watchdog:                   # arbitrates the planes: above the autopilot it supervises
+    priority: 75
+    dds_threads_priority: 60
+    lock_memory: true
+    prefault_stack_bytes: 262144
+  autopilot:
+    priority: 70
+    dds_threads_priority: 60
+    lock_memory: true
+    prefault_stack_bytes: 262144

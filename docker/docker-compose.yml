@@ -31,7 +31,7 @@
 # Environment (shell or docker/.env): DIVE_DOMAIN (0), DIVE_VEHICLE_ID (1), DIVE_TIME_MULTIPLIER (1: the
 # plant in real time; 5 runs the simulation 5x faster than the wall clock), DIVE_LOG_LEVEL (info),
 # DIVE_IMAGE (dive-autopilot:latest), DIVE_CONFIG_DIR (../config, relative to this file: mounted on /etc/dive),
-# DIVE_CYCLONEDDS_URI (see below).
+# DIVE_CYCLONEDDS_URI (see below), DIVE_REALTIME (0; real-time mode, with docker/docker-compose.realtime.yml).
 
 version: "3.8"
 
@@ -58,9 +58,17 @@ x-dive-service: &dive-service
   environment: &dive-env
     DIVE_DOMAIN: ${DIVE_DOMAIN:-0}
     DIVE_VEHICLE_ID: ${DIVE_VEHICLE_ID:-1}
+    # A fleet: DIVE_VEHICLES=sub1..sub50 docker-compose up  -- plant, autopilot and watchdog each serve every
+    # vehicle listed (one keyed instance each, docs/fleet.md); divectl --vehicle sub7 ... addresses one and
+    # divectl watch --fleet shows them all. Empty = the one vehicle DIVE_VEHICLE_ID.
+    DIVE_VEHICLES: ${DIVE_VEHICLES:-}
     DIVE_CONFIG: /etc/dive   # every program's --config default; divectl's is "config", relative to its cwd
     DIVE_LOG_LEVEL: ${DIVE_LOG_LEVEL:-info}
     DIVE_HEARTBEAT_FILE: /tmp/dive-heartbeat   # renewed by the service loop; read by the healthcheck
+    # Real-time mode (docs/realtime.md): off unless docker/docker-compose.realtime.yml is layered on, which grants
+    # what it needs. DIVE_REALTIME=1 with this file alone is refused by plant, autopilot and watchdog: exit 2,
+    # "realtime mode needs CAP_SYS_NICE (docker: cap_add SYS_NICE, ulimit rtprio) ..." in their logs.
+    DIVE_REALTIME: ${DIVE_REALTIME:-0}
     # config/cyclonedds.xml, then docker/cyclonedds.compose.xml on top: unicast discovery by service name, so a
     # container whose network is cut and restored (new interface) is found again; see that file. The first must
     # exist (the mount hides the image's copy). Without it, use the image's default:

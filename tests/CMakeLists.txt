@@ -1,6 +1,6 @@
 include(GoogleTest)
 add_subdirectory(unit)
-foreach(suite dds integration failover soak e2e security tooling)
+foreach(suite dds integration failover fleet soak e2e security tooling)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)
     add_subdirectory(${suite})
   endif()

@@ -3,8 +3,10 @@
   detection  = watchdog's BACKUP event time - kill time
   takeover   = first plant step commanded by 'backup' - BACKUP event time
 with the plant in real time at 50 Hz (20 ms period, time multiplier 1). Prints min/median/max.
-Usage: tools/bench-failover.py [--kills 20] [--bin-dir build/default/services] [--config config]"""
+Usage: tools/bench-failover.py [--kills 20] [--bin-dir build/default/services] [--config config] [--json]
+--json: also one last line {"detection_ms": [...], "takeover_ms": [...]} for bench/run."""
 import argparse
+import json
 import os
 import signal
 import statistics
@@ -30,6 +32,7 @@ def main():
     p.add_argument("--kills", type=int, default=20)
     p.add_argument("--bin-dir", default="build/default/services")
     p.add_argument("--config", default="config")
+    p.add_argument("--json", action="store_true", help="end with one JSON line of the per-kill figures (ms)")
     a = p.parse_args()
     v = Vehicle(a.bin_dir, os.path.abspath(a.config), multiplier=1)
     detection, takeover = [], []
@@ -68,6 +71,9 @@ def main():
     print(f"{'':28s} {'min':>8s} {'median':>8s} {'max':>8s}   target (ms)")
     row("detection (ms)", detection, "<= 270 (deadline + 1 period)")
     row("backup commanding (ms)", takeover, "<= 40 (2 periods after detection)")
+    if a.json:
+        ms = lambda xs: [round(x * 1e3, 3) for x in xs if x == x]
+        print(json.dumps({"kills": a.kills, "detection_ms": ms(detection), "takeover_ms": ms(takeover)}))
 
 
 if __name__ == "__main__":

@@ -31,6 +31,7 @@ ks="$tmp/keystore"
 bash tools/dive-keystore init "$ks" >/dev/null
 ticks=$(getconf CLK_TCK)
 cpu_ticks() { awk '{print $14 + $15}' "/proc/$1/stat"; }  # utime + stime of a live process
+rss_kib() { awk '/^VmRSS:/ {print $2}' "/proc/$1/status"; }  # resident set of a live process
 
 # mode_env MODE ENCLAVE: the environment a process of that mode runs with.
 mode_env() {
@@ -72,11 +73,14 @@ for ((run = 1; run <= RUNS; run++)); do
       cpu_json+="\"$s\": $(python3 -c "print(round(100.0 * ($c1 - ${c0[$s]}) / $ticks / ($t1 - $t0), 2))"),"
     done
     cpu_json="${cpu_json%,}}"
+    rss_json="{"
+    for s in plant autopilot watchdog record; do rss_json+="\"$s\": $(rss_kib "${spids[$s]}"),"; done
+    rss_json="${rss_json%,}}"
     for s in "${!spids[@]}"; do stop "${spids[$s]}"; done
     unset spids c0
-    echo "{\"run\": $run, \"mode\": \"$mode\", \"latency\": $lat, \"autopilot_cpu_us_per_sample\": $(python3 -c "print(round(1e6 * $ap_ticks / $ticks / ($SAMPLES), 1))"), \"cpu_percent\": $cpu_json}" >>"$results"
+    echo "{\"run\": $run, \"mode\": \"$mode\", \"latency\": $lat, \"autopilot_cpu_us_per_sample\": $(python3 -c "print(round(1e6 * $ap_ticks / $ticks / ($SAMPLES), 1))"), \"cpu_percent\": $cpu_json, \"rss_kib\": $rss_json}" >>"$results"
     echo "run $run $mode: $(grep -v '^{' "$tmp/lat.out" | head -1)"
-    echo "              CPU %: $cpu_json"
+    echo "              CPU %: $cpu_json  RSS KiB: $rss_json"
   done
 done
 
@@ -97,5 +101,9 @@ for s in ("plant", "autopilot", "watchdog", "record"):
           f"{stats([r['cpu_percent'][s] for r in by['secure']])} |")
 ratio = statistics.median(r["latency"]["latency_us"]["p50"] for r in by["secure"]) / statistics.median(
     r["latency"]["latency_us"]["p50"] for r in by["plain"])
+for s in ("plant", "autopilot", "watchdog", "record"):
+    print(f"| RSS dive-{s} at the window's end (MiB) | {stats([r['rss_kib'][s] / 1024 for r in by['plain']])} | "
+          f"{stats([r['rss_kib'][s] / 1024 for r in by['secure']])} |")
 print(f"\nratio secure/plain p50 (medians): {ratio:.2f}x (target <= 1.5x: {'met' if ratio <= 1.5 else 'MISSED'})")
+print(json.dumps({"runs": rows}))  # the per-run figures, for bench/run
 EOF

@@ -13,6 +13,7 @@ packages=(
   python3-venv  # the foreign-client tests make their own venvs (Debian's python3 needs it for -m venv)
   python3-dev  # Python.h: tests/security/foreign_client_test.py builds cyclonedds-python 0.10.2 from its sdist
   debootstrap iproute2 procps
+  rt-tests  # cyclictest: the machine's own wake-up latency beside the fleet test (tests/fleet)
 )
 
 missing=()

@@ -30,6 +30,8 @@ void read_plant(ParamReader r, model::PlantParams& p) {
   r.number("iy_nd", p.iy_nd, 1e-9, 1.0, "1");
   r.number("plane_limit_deg", p.plane_limit_deg, 0.1, 90.0, "deg");
   r.number("plane_rate_limit_degps", p.plane_rate_limit_degps, 0.0, 1000.0, "deg/s");
+  r.number("actuator_delay_s", p.actuator_delay_s, 0.0, 60.0, "s");
+  r.number("sensor_delay_s", p.sensor_delay_s, 0.0, 60.0, "s");
   auto c = r.child("coefficients");
   auto& k = p.coeff;
   for (auto [name, field] : {std::pair{"z_w", &k.z_w}, {"z_wdot", &k.z_wdot}, {"z_qdot", &k.z_qdot}, {"z_q", &k.z_q},
@@ -106,6 +108,41 @@ void read_measurement_filter(ParamReader r, control::MeasurementFilterParams& f)
   r.reject_unknown();
 }
 
+void read_estimator(ParamReader r, control::StateEstimatorParams& e) {
+  using control::EstimatorKind;
+  std::string kind = control::to_string(e.kind);
+  r.text("kind", kind, {"none", "low_pass", "kalman"});
+  e.kind = kind == "kalman" ? EstimatorKind::Kalman : kind == "low_pass" ? EstimatorKind::LowPass : EstimatorKind::None;
+  read_measurement_filter(r.child("low_pass"), e.low_pass);
+  auto k = r.child("kalman");
+  // White accelerations standing for what the nominal model leaves out (sea, nonlinear terms): a
+  // density in (m/s^2)^2/Hz = m^2/s^3 scales as length^2, so ft^2/s^3 = m^2/s^3 * (ft/m)^2.
+  auto ft2_from_m2 = [](double m2) { return model::ft_from_m(model::ft_from_m(m2)); };
+  number_in_model_units(k, "heave_accel_density_m2ps3", e.kalman.heave_accel_density, 0.0, 1e3, "m^2/s^3",
+                        ft2_from_m2);
+  k.number("pitch_accel_density_rad2ps3", e.kalman.pitch_accel_density, 0.0, 1e3, "rad^2/s^3");
+  // The sensors' standard deviations the filter weighs the measurements by (> 0: a perfect sensor needs
+  // no filter). The plant's emulated sensors are a per-run --environment file the autopilot does not
+  // read, so they are stated here too; a soak profile shares one YAML anchor between the two.
+  auto s = k.child("sensor");
+  constexpr double kTiny = 1e-9;
+  number_in_model_units(s, "depth_noise_std_m", e.kalman.depth_noise_std_ft, kTiny, 100.0, "m", model::ft_from_m);
+  number_in_model_units(s, "pitch_noise_std_deg", e.kalman.pitch_noise_std_rad, kTiny, 90.0, "deg",
+                        model::rad_from_deg);
+  number_in_model_units(s, "heave_noise_std_mps", e.kalman.heave_noise_std_ftps, kTiny, 100.0, "m/s",
+                        model::ftps_from_mps);
+  number_in_model_units(s, "pitch_rate_noise_std_degps", e.kalman.pitch_rate_noise_std_radps, kTiny, 1000.0,
+                        "deg/s", model::rad_from_deg);
+  s.reject_unknown();
+  k.reject_unknown();
+  r.reject_unknown();
+  if (e.kind == EstimatorKind::LowPass && !e.low_pass.enabled())
+    r.fail("low_pass", "kind low_pass with every time constant 0 filters nothing",
+           "a time constant > 0 s, or kind none");
+  if (e.kind == EstimatorKind::Kalman)
+    if (auto why = e.kalman.validate(); !why.empty()) r.fail("kalman", why);
+}
+
 void validate(const sim::SimConfig& cfg) {
   if (auto e = cfg.plant.validate(); !e.empty()) throw ConfigError("plant: " + e);
   if (auto e = cfg.disturbance.validate(); !e.empty()) throw ConfigError("disturbance: " + e);
@@ -125,7 +162,9 @@ sim::SimConfig load_sim_config(const std::string& dir) {
   ParamReader ap_root(load_yaml_file(ap_file, true), ap_file, "");
   read_autopilot(ap_root.child("autopilot"), cfg.autopilot, cfg.scenario.uncertainty_au);
   read_command_generator(ap_root.child("command_generator"), cfg.command);
-  read_measurement_filter(ap_root.child("measurement_filter"), cfg.measurement_filter);
+  ap_root.retired("measurement_filter",
+                  "the measurement low-pass is estimator: {kind: low_pass, low_pass: {depth_tau_s, ...}} (issue 13)");
+  read_estimator(ap_root.child("estimator"), cfg.estimator);
   ap_root.reject_unknown();
   // The law saturates its command where the actuator does: one plane limit, plant.yaml's.
   cfg.autopilot.plane_limit_deg = cfg.plant.plane_limit_deg;

@@ -16,6 +16,8 @@ void read_disturbance(ParamReader r, model::DisturbanceParams& d);
 void read_autopilot(ParamReader r, control::L1Params& a, double& uncertainty_au);
 void read_command_generator(ParamReader r, control::CommandGeneratorParams& c);
 void read_measurement_filter(ParamReader r, control::MeasurementFilterParams& f);
+// autopilot.yaml `estimator:` (SI in the file: m, deg, m/s; the estimator's ft and rad out).
+void read_estimator(ParamReader r, control::StateEstimatorParams& e);
 
 // Runs the structs' own validate() and throws ConfigError naming the section.
 void validate(const sim::SimConfig& cfg);

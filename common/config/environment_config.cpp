@@ -8,6 +8,24 @@ using model::ft_from_m;
 using model::ftps_from_mps;
 using model::rad_from_deg;
 
+void read_sensor(ParamReader s, model::SensorParams& sensor) {
+  double depth_m = 0.0, pitch_deg = 0.0, heave_mps = 0.0, rate_degps = 0.0;
+  std::int64_t max_samples = 1;
+  s.number("depth_noise_std_m", depth_m, 0.0, 100.0, "m");
+  s.number("pitch_noise_std_deg", pitch_deg, 0.0, 90.0, "deg");
+  s.number("heave_noise_std_mps", heave_mps, 0.0, 100.0, "m/s");
+  s.number("pitch_rate_noise_std_degps", rate_degps, 0.0, 1000.0, "deg/s");
+  s.number("dropout_probability", sensor.dropout_probability, 0.0, 0.99, "per sample");
+  s.integer("dropout_max_samples", max_samples, 1, 1000);
+  s.unsigned_integer("seed", sensor.seed);
+  s.reject_unknown();
+  sensor.depth_noise_std_ft = ft_from_m(depth_m);
+  sensor.pitch_noise_std_rad = rad_from_deg(pitch_deg);
+  sensor.heave_noise_std_ftps = ftps_from_mps(heave_mps);
+  sensor.pitch_rate_noise_std_radps = rad_from_deg(rate_degps);
+  sensor.dropout_max_samples = static_cast<std::uint32_t>(max_samples);
+}
+
 EnvironmentConfig load_environment(const std::string& path) {
   const YAML::Node root_node = load_yaml_file(path, false);
   ParamReader root(root_node, path, "");
@@ -30,22 +48,7 @@ EnvironmentConfig load_environment(const std::string& path) {
     env.gusts.push_back(step);
   }
 
-  auto s = root.child("sensor");
-  double depth_m = 0.0, pitch_deg = 0.0, heave_mps = 0.0, rate_degps = 0.0;
-  std::int64_t max_samples = 1;
-  s.number("depth_noise_std_m", depth_m, 0.0, 100.0, "m");
-  s.number("pitch_noise_std_deg", pitch_deg, 0.0, 90.0, "deg");
-  s.number("heave_noise_std_mps", heave_mps, 0.0, 100.0, "m/s");
-  s.number("pitch_rate_noise_std_degps", rate_degps, 0.0, 1000.0, "deg/s");
-  s.number("dropout_probability", env.sensor.dropout_probability, 0.0, 0.99, "per sample");
-  s.integer("dropout_max_samples", max_samples, 1, 1000);
-  s.unsigned_integer("seed", env.sensor.seed);
-  s.reject_unknown();
-  env.sensor.depth_noise_std_ft = ft_from_m(depth_m);
-  env.sensor.pitch_noise_std_rad = rad_from_deg(pitch_deg);
-  env.sensor.heave_noise_std_ftps = ftps_from_mps(heave_mps);
-  env.sensor.pitch_rate_noise_std_radps = rad_from_deg(rate_degps);
-  env.sensor.dropout_max_samples = static_cast<std::uint32_t>(max_samples);
+  read_sensor(root.child("sensor"), env.sensor);
   root.reject_unknown();
   if (auto e = env.sensor.validate(); !e.empty()) throw ConfigError(path + ": sensor: " + e);
   return env;

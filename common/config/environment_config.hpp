@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "config/param_reader.hpp"
 #include "model/environment.hpp"
 
 namespace dive::config {
@@ -13,6 +14,10 @@ struct EnvironmentConfig {
   std::vector<model::GustStep> gusts;
   model::SensorParams sensor;
 };
+
+// The `sensor` mapping (SI, angles in deg) into model units; also read from a soak profile
+// (dive-sim robustness). Throws ConfigError naming the file and key.
+void read_sensor(ParamReader s, model::SensorParams& sensor);
 
 // Throws ConfigError naming the file and key for a bad or unknown entry.
 EnvironmentConfig load_environment(const std::string& path);

@@ -27,7 +27,11 @@ CommandGenerator::CommandGenerator(const CommandGeneratorParams& p) {
 
 double CommandGenerator::step(double target, double dt_s) {
   const Eigen::Vector4d input(0, 0, 0, gain_ * target);
-  auto f = [&](const Eigen::Vector4d& x) -> Eigen::Vector4d { return a_ * x + input; };
+  // Companion form written out: the shift rows and the last row in the dense product's order, without
+  // its 12 zero terms (each added an exact 0: the same result to the last bit).
+  auto f = [&](const Eigen::Vector4d& x) -> Eigen::Vector4d {
+    return {x(1), x(2), x(3), a_(3, 0) * x(0) + a_(3, 1) * x(1) + a_(3, 2) * x(2) + a_(3, 3) * x(3) + input(3)};
+  };
   const Eigen::Vector4d k1 = f(state_);
   const Eigen::Vector4d k2 = f(state_ + 0.5 * dt_s * k1);
   const Eigen::Vector4d k3 = f(state_ + 0.5 * dt_s * k2);

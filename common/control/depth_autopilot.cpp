@@ -6,20 +6,15 @@
 
 namespace dive::control {
 
-using model::kDegPerRad;
 using model::kRadPerDeg;
-
-Vector4 controller_state(const model::PlantState& s, double speed_ftps) {
-  const double depth_rate = s.heave_ftps * std::cos(s.pitch_rad) - speed_ftps * std::sin(s.pitch_rad);
-  return {s.depth_ft, s.pitch_rad * kDegPerRad, depth_rate, s.pitch_rate_radps * kDegPerRad};
-}
 
 model::PlaneAngles planes_from_deg(const Vector2& command_deg) {
   return {command_deg(0) * kRadPerDeg, command_deg(1) * kRadPerDeg};
 }
 
 DepthAutopilot::DepthAutopilot(const DepthAutopilotParams& p, const Eigen::Matrix2d& design_input_deg)
-    : p_(p), law_(p.law, design_input_deg), generator_(p.command), filter_(p.filter), clock_(p.clock) {}
+    : p_(p), law_(p.law, design_input_deg), generator_(p.command), estimator_(p.estimator, model::DivePlaneModel(p.nominal_plant), p.speed_ftps),
+      clock_(p.clock) {}
 
 void DepthAutopilot::set_target(double target_ft, double max_rate_ftps) {
   target_ft_ = target_ft;
@@ -35,12 +30,19 @@ void DepthAutopilot::initialise(const Vector4& x, const model::PlaneAngles& appl
 }
 
 DepthAutopilot::Output DepthAutopilot::update(const Sample& sample) {
-  const Vector4 measured = controller_state(sample.state, p_.speed_ftps);
   const SampleClock::Tick tick = clock_.observe(sample.time_s);
   using Verdict = SampleClock::Verdict;
-  // After a reset or a gap the filter's memory is of another time: restart it at the measurement.
-  if (tick.verdict == Verdict::Reset || tick.verdict == Verdict::Gap) filter_.reset(measured);
-  const Vector4 x = filter_.update(measured, tick.dt_s);
+  // A first sample, a restarted plant or a gap: the estimator's memory is of another time (or none), so
+  // it restarts at the measurement. A step advances it over dt with the planes the vehicle reports as
+  // applied over that step (the law's command, or the backup's, or the safe planes: whatever moved it).
+  // A repeat is the last sample again (StateEstimator::repeat).
+  Vector4 x;
+  if (tick.verdict == Verdict::First || tick.verdict == Verdict::Reset || tick.verdict == Verdict::Gap)
+    x = estimator_.restart(sample.state);
+  else if (tick.verdict == Verdict::Step)
+    x = estimator_.step(sample.state, sample.applied, tick.dt_s);
+  else
+    x = estimator_.repeat(sample.state);
   double reference_ft = generator_.reference();
   if (tick.verdict == Verdict::First || tick.verdict == Verdict::Reset) {
     initialise(x, sample.applied);

@@ -1,7 +1,8 @@
 #pragma once
 // The depth autopilot as one pure object: the chain every consumer flies (dive-autopilot over DDS,
 // dive-sim's batch loop, the unit tests), so batch and DDS runs cannot drift apart:
-//   vehicle state -> controller measurement -> MeasurementFilter -> SampleClock (dt policy)
+//   vehicle state (measured) -> SampleClock (dt policy) -> StateEstimator (none = the measurement,
+//   low_pass, or a Kalman filter on the nominal model fed the applied planes) -> controller state
 //   -> CommandGenerator (toward the mission's target) -> L1Autopilot -> plane command and status.
 // Pure: a sample (state, its sim time, the applied planes) in, a command out; no DDS, clock or log.
 //
@@ -10,13 +11,14 @@
 //                  planes (bumpless); a reset is a new vehicle time (a restarted plant), the mission stays
 //   Step:          integrate over dt; while tracking the applied planes (the watchdog's backup drives),
 //                  the law and generator follow the vehicle so that handing the planes back is bumpless
-//   Repeat / Gap:  answer with the held command, integrate nothing (a gap restarts the filter)
+//   Repeat / Gap:  answer with the held command, integrate nothing (a gap restarts the estimator; a
+//                  repeat is the same measurement again and is not fed to it twice)
 #include <optional>
 
 #include "control/command_generator.hpp"
 #include "control/l1_autopilot.hpp"
-#include "control/measurement_filter.hpp"
 #include "control/sample_clock.hpp"
+#include "control/state_estimator.hpp"
 #include "model/dive_plane_model.hpp"
 
 namespace dive::control {
@@ -24,13 +26,11 @@ namespace dive::control {
 struct DepthAutopilotParams {
   L1Params law;
   CommandGeneratorParams command;
-  MeasurementFilterParams filter;
+  StateEstimatorParams estimator;  // default none: the law sees the measurement (the paper)
   SampleClockParams clock;
   double speed_ftps = 0.0;  // the vehicle's forward speed U (the depth rate is measured through it)
+  model::PlantParams nominal_plant;  // the model a Kalman estimator predicts with (plant.yaml's plant)
 };
-
-// Controller measurement x = (h ft, theta deg, h' ft/s, Q deg/s) from a plant state.
-Vector4 controller_state(const model::PlantState& s, double speed_ftps);
 
 class DepthAutopilot {
  public:
@@ -67,6 +67,7 @@ class DepthAutopilot {
   [[nodiscard]] const std::optional<double>& target_ft() const { return target_ft_; }
   [[nodiscard]] bool tracking_applied() const { return tracking_; }
   [[nodiscard]] std::uint32_t time_resets() const { return clock_.resets(); }
+  [[nodiscard]] const StateEstimator& estimator() const { return estimator_; }
 
  private:
   void initialise(const Vector4& x, const model::PlaneAngles& applied);
@@ -74,10 +75,10 @@ class DepthAutopilot {
   DepthAutopilotParams p_;
   L1Autopilot law_;
   CommandGenerator generator_;
-  MeasurementFilter filter_;
+  StateEstimator estimator_;
   SampleClock clock_;
   std::optional<double> target_ft_;  // none until a mission or the first sample (then: hold depth)
-  std::optional<Vector4> last_x_;    // the last filtered measurement
+  std::optional<Vector4> last_x_;    // the last state the law saw (estimated)
   bool tracking_ = false;
 };
 

@@ -1,5 +1,6 @@
 #include "control/l1_autopilot.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -58,6 +59,16 @@ L1Autopilot::L1Autopilot(const L1Params& p, const Eigen::Matrix2d& nominal_input
   Eigen::Matrix<double, 2, 4> c0 = Eigen::Matrix<double, 2, 4>::Zero();
   c0.block<2, 2>(0, 0).setIdentity();
   kg_ = -(c0 * am_.inverse() * bm_).inverse();
+  am_pos_ = Eigen::Array2d(am_(2, 0), am_(3, 1));
+  am_rate_ = Eigen::Array2d(am_(2, 2), am_(3, 3));
+  for (int j = 0; j < 2; ++j) b0m_col_[j] = nominal_input_deg.col(j).array();
+  for (int j = 0; j < 4; ++j) bmt_p_col_[j] = bmt_p_.col(j).array();
+  const ProjectionBounds* b[3] = {&p.omega_bounds, &p.mu_bounds, &p.sigma_bounds};
+  for (int i = 0; i < 3; ++i) {
+    bounds_[i] = {b[i]->lower, b[i]->upper, b[i]->centre(), b[i]->half_width(), b[i]->epsilon};
+    lower_[i] = Eigen::Array2d::Constant(b[i]->lower);
+    upper_[i] = Eigen::Array2d::Constant(b[i]->upper);
+  }
   reset(Vector4::Zero());
 }
 
@@ -98,45 +109,72 @@ Vector2 L1Autopilot::saturate(const Vector2& u) const {
   return u.cwiseMax(-lim).cwiseMin(lim);
 }
 
-L1Autopilot::LawState L1Autopilot::derivative(const LawState& stage, const Vector4& x, double x_norm,
-                                              const Vector2& yr) const {
+namespace {
+constexpr int kXHat = 0, kOmega = 4, kMu = 6, kSigma = 8, kUc = 10;  // L1Autopilot::Flat's layout
+constexpr int kLawStates = 12;
+}  // namespace
+
+// Inlined into substep's four stages (GCC kept one out-of-line copy, reached through memory each stage).
+[[gnu::always_inline]] inline void L1Autopilot::derivative(const Flat& s, const Held& held, Flat& d) const {
   // RK4 stages may step past a bound; the law only ever sees estimates inside the set (an Omega_hat
   // stage below zero would turn the low-pass filter unstable).
-  LawState z = stage;
-  clamp_estimates(z);
-  const Vector2 u_predictor = params_.predictor_uses_applied_input ? saturate(z.uc) : z.uc;
-  const Vector2 estimated_input = z.omega.cwiseProduct(u_predictor) + z.mu * x_norm + z.sigma;
-  const Vector4 x_tilde = z.x_hat - x;
-  const Vector2 grad = -(bmt_p_ * x_tilde);  // -Bm^T P x~
-  LawState d;
-  d.x_hat = am_ * z.x_hat + bm_ * estimated_input;
-  for (int i = 0; i < 2; ++i) {
-    d.omega(i) = params_.gamma * project(z.omega(i), grad(i) * u_predictor(i), params_.omega_bounds);
-    d.mu(i) = params_.gamma * project(z.mu(i), grad(i) * x_norm, params_.mu_bounds);
-    d.sigma(i) = params_.gamma * project(z.sigma(i), grad(i), params_.sigma_bounds);
-  }
+  // Eqs 16-32 with Am = [0 I; -diag(w^2) -diag(2 zeta w)], Bm = [0; B0m], whose zero terms are skipped.
+  // Both channels at once, lane by lane the same arithmetic in the same order as the scalar form (and
+  // the Eigen matrix form before it): the result is the same to the last bit. Proj branches per lane.
+  using A2 = Eigen::Array2d;
+  using Pair = Eigen::Map<const A2>;
+  const double lim = params_.plane_limit_deg, gamma = params_.gamma, kf = params_.filter_gain_kf;
+  const double xn = held.x_norm;
+  const A2 xh_pos = Pair(s.data() + kXHat), xh_rate = Pair(s.data() + kXHat + 2);
+  const double xt0 = s[kXHat + 0] - held.x[0], xt1 = s[kXHat + 1] - held.x[1];
+  const double xt2 = s[kXHat + 2] - held.x[2], xt3 = s[kXHat + 3] - held.x[3];
+  const A2 om = Pair(s.data() + kOmega).max(lower_[0]).min(upper_[0]);
+  const A2 mu = Pair(s.data() + kMu).max(lower_[1]).min(upper_[1]);
+  const A2 sg = Pair(s.data() + kSigma).max(lower_[2]).min(upper_[2]);
+  const A2 uc = Pair(s.data() + kUc);
+  const A2 u_predictor = params_.predictor_uses_applied_input ? A2(uc.max(-lim).min(lim)) : uc;
+  const A2 mu_x = mu * xn;
+  const A2 est = om * u_predictor + mu_x + sg;
+  // -Bm^T P x~
+  const A2 grad = -(bmt_p_col_[0] * xt0 + bmt_p_col_[1] * xt1 + bmt_p_col_[2] * xt2 + bmt_p_col_[3] * xt3);
+  const A2 f_omega = grad * u_predictor, f_mu = grad * xn;
   // Filtered control law (32): uc' = -kf (Omega uc + mu |x| + sigma - Kg yr), on the filter's own state.
-  const Vector2 law_input = z.omega.cwiseProduct(z.uc) + z.mu * x_norm + z.sigma;
-  d.uc = -params_.filter_gain_kf * (law_input - kg_ * yr);
-  return d;
+  const A2 d_uc = ((om * uc + mu_x + sg) - Pair(held.kg_yr)) * -kf;
+  const A2 b_eta = b0m_col_[0] * est(0) + b0m_col_[1] * est(1);
+  const A2 d_rate = am_pos_ * xh_pos + am_rate_ * xh_rate + b_eta;
+  const Bound &bo = bounds_[0], &bmu = bounds_[1], &bs = bounds_[2];
+  Eigen::Map<A2>(d.data() + kXHat) = xh_rate;
+  Eigen::Map<A2>(d.data() + kXHat + 2) = d_rate;
+  for (int i = 0; i < 2; ++i) {
+    d[kOmega + i] = gamma * project_within(om(i), f_omega(i), bo.centre, bo.half_width, bo.epsilon);
+    d[kMu + i] = gamma * project_within(mu(i), f_mu(i), bmu.centre, bmu.half_width, bmu.epsilon);
+    d[kSigma + i] = gamma * project_within(sg(i), grad(i), bs.centre, bs.half_width, bs.epsilon);
+  }
+  Eigen::Map<A2>(d.data() + kUc) = d_uc;
 }
 
-void L1Autopilot::substep(const Vector4& x, double x_norm, const Vector2& yr, double h) {
-  auto axpy = [](const LawState& a, const LawState& k, double s) {
-    return LawState{a.x_hat + s * k.x_hat, a.omega + s * k.omega, a.mu + s * k.mu, a.sigma + s * k.sigma,
-                    a.uc + s * k.uc};
-  };
-  const LawState k1 = derivative(z_, x, x_norm, yr);
-  const LawState k2 = derivative(axpy(z_, k1, 0.5 * h), x, x_norm, yr);
-  const LawState k3 = derivative(axpy(z_, k2, 0.5 * h), x, x_norm, yr);
-  const LawState k4 = derivative(axpy(z_, k3, h), x, x_norm, yr);
+void L1Autopilot::substep(Flat& z, const Held& held, double h) const {
+  // Classic RK4. The weighted sum k1 + 2 k2 + 2 k3 + k4 is accumulated stage by stage, in the same
+  // left-to-right order, so only one slope and one stage are kept.
+  Flat k, stage, sum;
+  const double half_h = 0.5 * h;
+  derivative(z, held, k);
+  for (int j = 0; j < kLawStates; ++j) sum[j] = k[j];
+  for (int j = 0; j < kLawStates; ++j) stage[j] = z[j] + half_h * k[j];
+  derivative(stage, held, k);
+  for (int j = 0; j < kLawStates; ++j) sum[j] = sum[j] + 2.0 * k[j];
+  for (int j = 0; j < kLawStates; ++j) stage[j] = z[j] + half_h * k[j];
+  derivative(stage, held, k);
+  for (int j = 0; j < kLawStates; ++j) sum[j] = sum[j] + 2.0 * k[j];
+  for (int j = 0; j < kLawStates; ++j) stage[j] = z[j] + h * k[j];
+  derivative(stage, held, k);
   const double h6 = h / 6.0;
-  z_.x_hat += h6 * (k1.x_hat + 2 * k2.x_hat + 2 * k3.x_hat + k4.x_hat);
-  z_.omega += h6 * (k1.omega + 2 * k2.omega + 2 * k3.omega + k4.omega);
-  z_.mu += h6 * (k1.mu + 2 * k2.mu + 2 * k3.mu + k4.mu);
-  z_.sigma += h6 * (k1.sigma + 2 * k2.sigma + 2 * k3.sigma + k4.sigma);
-  z_.uc += h6 * (k1.uc + 2 * k2.uc + 2 * k3.uc + k4.uc);
-  clamp_estimates(z_);
+  for (int j = 0; j < kLawStates; ++j) z[j] += h6 * (sum[j] + k[j]);
+  for (int i = 0; i < 2; ++i) {
+    z[kOmega + i] = clamp_value(z[kOmega + i], bounds_[0].lower, bounds_[0].upper);
+    z[kMu + i] = clamp_value(z[kMu + i], bounds_[1].lower, bounds_[1].upper);
+    z[kSigma + i] = clamp_value(z[kSigma + i], bounds_[2].lower, bounds_[2].upper);
+  }
 }
 
 void L1Autopilot::clamp_estimates(LawState& z) const {
@@ -156,10 +194,30 @@ Vector2 L1Autopilot::update(const Vector4& state_abs, const Vector2& reference_a
     move_depth_origin(state_abs(0), state_abs);
   const Vector4 state = state_abs - Vector4(origin_ft_, 0.0, 0.0, 0.0);
   const Vector2 reference = reference_abs - Vector2(origin_ft_, 0.0);
-  const double x_norm = state.norm();
   const int substeps = std::max(1, static_cast<int>(std::ceil(dt_s / params_.max_substep_s - 1e-9)));
   const double h = dt_s / substeps;
-  for (int i = 0; i < substeps; ++i) substep(state, x_norm, reference, h);
+  Held held{};
+  for (int k = 0; k < 4; ++k) held.x[k] = state(k);
+  held.x_norm = state.norm();
+  const Vector2 kg_yr = kg_ * reference;
+  held.kg_yr[0] = kg_yr(0);
+  held.kg_yr[1] = kg_yr(1);
+  Flat z;
+  for (int k = 0; k < 4; ++k) z[kXHat + k] = z_.x_hat(k);
+  for (int i = 0; i < 2; ++i) {
+    z[kOmega + i] = z_.omega(i);
+    z[kMu + i] = z_.mu(i);
+    z[kSigma + i] = z_.sigma(i);
+    z[kUc + i] = z_.uc(i);
+  }
+  for (int i = 0; i < substeps; ++i) substep(z, held, h);
+  for (int k = 0; k < 4; ++k) z_.x_hat(k) = z[kXHat + k];
+  for (int i = 0; i < 2; ++i) {
+    z_.omega(i) = z[kOmega + i];
+    z_.mu(i) = z[kMu + i];
+    z_.sigma(i) = z[kSigma + i];
+    z_.uc(i) = z[kUc + i];
+  }
   fill_status(state);
   status_.last_update_rejected = false;
   return status_.command_deg;

@@ -86,8 +86,20 @@ class L1Autopilot {
     Vector4 x_hat;
     Vector2 omega, mu, sigma, uc;
   };
-  LawState derivative(const LawState& z, const Vector4& x, double x_norm, const Vector2& yr) const;
-  void substep(const Vector4& x, double x_norm, const Vector2& yr, double h);
+  // The same state as 12 plain doubles for the RK4 loop (no Eigen temporaries or copies in the stages):
+  // x_hat 0-3, omega 4-5, mu 6-7, sigma 8-9, uc 10-11.
+  using Flat = std::array<double, 12>;
+  struct Held {  // what stays fixed over one update: the measurement, its norm and Kg y_r
+    double x[4];
+    double x_norm;
+    double kg_yr[2];
+  };
+  // A bound's constants, computed once (the same values ProjectionBounds' centre() and half_width() give).
+  struct Bound {
+    double lower, upper, centre, half_width, epsilon;
+  };
+  void derivative(const Flat& z, const Held& held, Flat& d) const;
+  void substep(Flat& z, const Held& held, double h) const;
   void clamp_estimates(LawState& z) const;
   void fill_status(const Vector4& x);
   [[nodiscard]] Vector2 saturate(const Vector2& u) const;
@@ -98,6 +110,14 @@ class L1Autopilot {
   Eigen::Matrix4d p_;
   Eigen::Matrix<double, 2, 4> bmt_p_;  // Bm^T P, precomputed
   Eigen::Matrix2d kg_;
+  // derivative()'s constants as channel pairs (lane 0: depth / bow, lane 1: pitch / stern), so both
+  // channels go through one SIMD operation each: Am's non-zero entries (Am(2,0), Am(3,1)) and
+  // (Am(2,2), Am(3,3)), the columns of B0m and of Bm^T P, and the estimates' clamp bounds.
+  Eigen::Array2d am_pos_, am_rate_;
+  Eigen::Array2d b0m_col_[2];
+  Eigen::Array2d bmt_p_col_[4];
+  Eigen::Array2d lower_[3], upper_[3];  // omega, mu, sigma
+  Bound bounds_[3];                     // omega, mu, sigma
   LawState z_{};
   L1Status status_{};
   double origin_ft_ = 0.0;  // the law's coordinates are (h - origin, theta, h', Q)

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 namespace dive::model {
 
@@ -20,6 +21,8 @@ std::string PlantParams::validate() const {
   if (err.tellp() == 0 && plane_limit_deg > 90.0) err << "plane_limit_deg must be <= 90";
   if (err.tellp() == 0 && !(plane_rate_limit_degps >= 0.0 && std::isfinite(plane_rate_limit_degps)))
     err << "plane_rate_limit_degps must be >= 0 (0 disables the rate limit)";
+  for (auto [v, name] : {std::pair{actuator_delay_s, "actuator_delay_s"}, {sensor_delay_s, "sensor_delay_s"}})
+    if (err.tellp() == 0 && !(std::isfinite(v) && v >= 0.0)) err << name << " must be a finite number >= 0 (0 = none)";
   return err.str();
 }
 
@@ -49,8 +52,15 @@ DivePlaneModel::DivePlaneModel(const PlantParams& p) : params_(p) {
   input_matrix_ = mass_inverse_ * rhs_input_;
 }
 
-PlantDerivative DivePlaneModel::derivative(const PlantState& s, const PlaneAngles& planes,
-                                           const Disturbance& d) const {
+DivePlaneModel::HeldInputs DivePlaneModel::held_inputs(const PlaneAngles& planes, const Disturbance& d) const {
+  return {d.force_z * z_force_scale_, d.moment_m * m_moment_scale_,
+          rhs_input_(0, 0) * planes.bow_rad + rhs_input_(0, 1) * planes.stern_rad,
+          rhs_input_(1, 0) * planes.bow_rad + rhs_input_(1, 1) * planes.stern_rad};
+}
+
+// Inlined into step_rk4's four stages (GCC kept one out-of-line copy): the stage state stays in registers.
+[[gnu::always_inline]] inline PlantDerivative DivePlaneModel::derivative(const PlantState& s, const HeldInputs& in,
+                                                                         double sin_pitch, double cos_pitch) const {
   const double w = s.heave_ftps, q = s.pitch_rate_radps;
   double zn = 0.0, mn = 0.0;
   const auto& nl = params_.nonlinear;
@@ -62,13 +72,18 @@ PlantDerivative DivePlaneModel::derivative(const PlantState& s, const PlaneAngle
       mn *= m_moment_scale_;
     }
   }
-  const Eigen::Vector2d planes_rad(planes.bow_rad, planes.stern_rad);
-  Eigen::Vector2d rhs(zw_ * w + zq_ * q + d.force_z * z_force_scale_ + zn,
-                      mw_ * w + mq_ * q + m_theta_ * s.pitch_rad + d.moment_m * m_moment_scale_ + mn);
-  rhs += rhs_input_ * planes_rad;
-  const Eigen::Vector2d accel = mass_inverse_ * rhs;
-  const double depth_rate = w * std::cos(s.pitch_rad) - params_.speed_ftps * std::sin(s.pitch_rad);
-  return {accel(0), q, accel(1), depth_rate};
+  // Eqs (1)-(2): rhs = (linear terms + disturbance + Zn/Mn) + B (planes), then M^-1 rhs.
+  const double rhs_z = zw_ * w + zq_ * q + in.force_z + zn + in.planes_z;
+  const double rhs_m = mw_ * w + mq_ * q + m_theta_ * s.pitch_rad + in.moment_m + mn + in.planes_m;
+  const double heave_accel = mass_inverse_(0, 0) * rhs_z + mass_inverse_(0, 1) * rhs_m;
+  const double pitch_accel = mass_inverse_(1, 0) * rhs_z + mass_inverse_(1, 1) * rhs_m;
+  const double depth_rate = w * cos_pitch - params_.speed_ftps * sin_pitch;
+  return {heave_accel, q, pitch_accel, depth_rate};
+}
+
+PlantDerivative DivePlaneModel::derivative(const PlantState& s, const PlaneAngles& planes,
+                                           const Disturbance& d) const {
+  return derivative(s, held_inputs(planes, d), std::sin(s.pitch_rad), std::cos(s.pitch_rad));
 }
 
 PlantState DivePlaneModel::step_rk4(const PlantState& s, const PlaneAngles& planes, const Disturbance& d,
@@ -77,10 +92,15 @@ PlantState DivePlaneModel::step_rk4(const PlantState& s, const PlaneAngles& plan
     return PlantState{x.heave_ftps + h * k.heave_accel, x.pitch_rad + h * k.pitch_rate,
                       x.pitch_rate_radps + h * k.pitch_accel, x.depth_ft + h * k.depth_rate};
   };
-  const PlantDerivative k1 = derivative(s, planes, d);
-  const PlantDerivative k2 = derivative(add(s, k1, 0.5 * dt_s), planes, d);
-  const PlantDerivative k3 = derivative(add(s, k2, 0.5 * dt_s), planes, d);
-  const PlantDerivative k4 = derivative(add(s, k3, dt_s), planes, d);
+  const HeldInputs in = held_inputs(planes, d);
+  // sin and cos of each stage's own pitch, from the library (sin/cos by angle addition from the first
+  // stage saves 3 of the 4 calls but moves the last digits, and Table 2's h* = 90 ft stern with them:
+  // 7.505 -> 7.380 deg).
+  auto stage = [&](const PlantState& x) { return derivative(x, in, std::sin(x.pitch_rad), std::cos(x.pitch_rad)); };
+  const PlantDerivative k1 = stage(s);
+  const PlantDerivative k2 = stage(add(s, k1, 0.5 * dt_s));
+  const PlantDerivative k3 = stage(add(s, k2, 0.5 * dt_s));
+  const PlantDerivative k4 = stage(add(s, k3, dt_s));
   const double h6 = dt_s / 6.0;
   return PlantState{
       s.heave_ftps + h6 * (k1.heave_accel + 2 * k2.heave_accel + 2 * k3.heave_accel + k4.heave_accel),

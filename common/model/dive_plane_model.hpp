@@ -48,6 +48,17 @@ class DivePlaneModel {
   [[nodiscard]] const PlantParams& params() const { return params_; }
 
  private:
+  // The right-hand-side terms held over an RK4 step (the planes' and the disturbance's), computed once
+  // per step instead of once per stage: the same values, added in the same order.
+  struct HeldInputs {
+    double force_z, moment_m;  // Zd, Md scaled
+    double planes_z, planes_m;  // rhs_input_ * (bow, stern)
+  };
+  [[nodiscard]] HeldInputs held_inputs(const PlaneAngles& planes, const Disturbance& d) const;
+  // sin_pitch, cos_pitch: of s.pitch_rad (step_rk4 gets the later stages' by angle addition).
+  [[nodiscard]] PlantDerivative derivative(const PlantState& s, const HeldInputs& in, double sin_pitch,
+                                           double cos_pitch) const;
+
   PlantParams params_;
   Eigen::Matrix2d mass_inverse_;  // inverse of the added-mass coupling matrix M
   Eigen::Matrix2d input_matrix_;

@@ -34,6 +34,9 @@ struct PlantParams {
   NonlinearTerms nonlinear;
   double plane_limit_deg = 30.0;
   double plane_rate_limit_degps = 0.0;  // 0 = no rate limit (the paper has none)
+  // Transport delays (model/transport_delay.hpp: rounded up to whole plant steps); 0 = none, the paper's.
+  double actuator_delay_s = 0.0;  // a plane command reaches the actuator this much later
+  double sensor_delay_s = 0.0;    // a measurement reports the vehicle as it was this much earlier
 
   // Returns an empty string when valid, else the first problem found.
   [[nodiscard]] std::string validate() const;

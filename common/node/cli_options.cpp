@@ -3,11 +3,13 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 
 #include "config/param_reader.hpp"
+#include "node/fleet.hpp"
 #include "node/install_paths.hpp"
 #include "node/service_config.hpp"
 #include "node/version.hpp"
@@ -32,9 +34,37 @@ void add_common_options(CLI::App& app, CommonOptions& o) {
   app.footer(kDdsEnvironmentFooter);
   add_version_flag(app);
   o.config_dir = default_config_dir();
-  app.add_option("--domain", o.domain, "DDS domain id")->envname("DIVE_DOMAIN")->check(CLI::Range(0, 232))
+  // 0..230: config/cyclonedds.xml's unicast ports for 100 participant indices per host stay below 65536.
+  app.add_option("--domain", o.domain, "DDS domain id")->envname("DIVE_DOMAIN")->check(CLI::Range(0, 230))
       ->capture_default_str();
-  app.add_option("--vehicle", o.vehicle_id, "Vehicle id (DDS key)")->envname("DIVE_VEHICLE_ID")->capture_default_str();
+  app.add_option("--vehicle", o.vehicle_id, "Vehicle id (DDS key)")
+      ->envname("DIVE_VEHICLE_ID")
+      ->check([](const std::string& id) {
+        return valid_vehicle_id(id) ? std::string{} : "1 to 32 printable characters, no ',' or space";
+      })
+      ->capture_default_str();
+  app.add_option_function<std::string>(
+         "--vehicles",
+         [&o](const std::string& list) {
+           try {
+             o.vehicle_ids = parse_vehicle_list(list);
+           } catch (const std::invalid_argument& e) {
+             throw CLI::ValidationError("--vehicles", e.what());
+           }
+         },
+         "Vehicles this process serves, e.g. sub1..sub50 or sub1,sub3 (replaces --vehicle)")
+      ->envname("DIVE_VEHICLES");
+  app.add_flag("--realtime", o.realtime,
+               "SCHED_FIFO and locked memory (needs CAP_SYS_NICE and CAP_IPC_LOCK; refused without)")
+      ->envname("DIVE_REALTIME");
+  // --vehicle alone keeps meaning one vehicle: the list follows it unless --vehicles was given. With a list,
+  // vehicle_id (the one a client such as divectl addresses) stays the --vehicle / DIVE_VEHICLE_ID given,
+  // else it is the list's first.
+  app.parse_complete_callback([&o, &app] {
+    const char* env = std::getenv("DIVE_VEHICLES");  // CLI11 ignores an empty one (compose passes "")
+    if (app.count("--vehicles") == 0 && (env == nullptr || *env == '\0')) o.vehicle_ids = {o.vehicle_id};
+    else if (app.count("--vehicle") == 0) o.vehicle_id = o.vehicle_ids.front();
+  });
   app.add_option("--config", o.config_dir, "Config directory")->envname("DIVE_CONFIG")->capture_default_str();
   app.add_option("--log-level", o.log_level, "trace|debug|info|warn|error")
       ->envname("DIVE_LOG_LEVEL")

@@ -1,5 +1,5 @@
 #pragma once
-// Options every program takes: --domain, --vehicle, --config, --log-level, --heartbeat-file,
+// Options every program takes: --domain, --vehicle / --vehicles, --realtime, --config, --log-level, --heartbeat-file,
 // --heartbeat-interval-ms, and the DDS Security ones --keystore, --enclave, --insecure (also from
 // environment; the security ones also from services.yaml 'security', flag > env > file), plus --version
 // (node/version.hpp). Options of the program go before or after a subcommand alike
@@ -16,6 +16,7 @@
 #include <CLI/CLI.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "dds/participant.hpp"
 #include "node/heartbeat.hpp"
@@ -25,6 +26,12 @@ namespace dive::node {
 struct CommonOptions {
   int domain = 0;                // DIVE_DOMAIN
   std::string vehicle_id = "sub1";  // DIVE_VEHICLE_ID
+  // --vehicles / DIVE_VEHICLES (node/fleet.hpp): the vehicles this process serves; when given it replaces
+  // --vehicle. Resolved by add_common_options' parse callback, so it is never empty after parsing.
+  std::vector<std::string> vehicle_ids = {"sub1"};
+  // --realtime / DIVE_REALTIME: SCHED_FIFO, locked memory (node/realtime.hpp); refused loudly without the
+  // capability. Off by default.
+  bool realtime = false;
   std::string config_dir = "config";  // DIVE_CONFIG; add_common_options sets the located default (above)
   std::string log_level = "info";     // DIVE_LOG_LEVEL
   std::string heartbeat_file;         // DIVE_HEARTBEAT_FILE; empty = no heartbeat (node/heartbeat.hpp)

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 #include "config/config_loader.hpp"
 #include "config/param_reader.hpp"
@@ -115,7 +116,42 @@ void read_security(config::ParamReader& root, SecurityParams& s) {
   sec.boolean("insecure", s.insecure);
   sec.reject_unknown();
 }
+
+// Priorities 1..99: the SCHED_FIFO range on Linux (sched_get_priority_min/max).
+constexpr std::int64_t kFifoPriorityMin = 1, kFifoPriorityMax = 99;
+constexpr std::uint64_t kPrefaultStackMaxBytes = 64ull << 20;  // the stack ulimit is 8 MiB by default
+
+void read_realtime_service(config::ParamReader& section, const std::string& service, RealtimeParams& r) {
+  auto s = section.child(service);
+  s.integer("priority", r.priority, kFifoPriorityMin, kFifoPriorityMax);
+  s.integer("dds_threads_priority", r.dds_threads_priority, 0, kFifoPriorityMax);  // 0: leave SCHED_OTHER
+  s.boolean("lock_memory", r.lock_memory);
+  s.unsigned_integer("prefault_stack_bytes", r.prefault_stack_bytes);
+  if (r.prefault_stack_bytes > kPrefaultStackMaxBytes)
+    s.fail("prefault_stack_bytes", std::to_string(r.prefault_stack_bytes) + " bytes is beyond any stack ulimit",
+           "0 .. " + std::to_string(kPrefaultStackMaxBytes));
+  s.reject_unknown();
+}
+
+void read_realtime(config::ParamReader& root, RealtimeServicesParams& r) {
+  auto section = root.child("realtime");
+  read_realtime_service(section, "plant", r.plant);
+  read_realtime_service(section, "watchdog", r.watchdog);
+  read_realtime_service(section, "autopilot", r.autopilot);
+  section.reject_unknown();
+}
 }  // namespace
+
+RealtimeParams load_realtime_params(const std::string& dir, const std::string& service) {
+  RealtimeServicesParams r;
+  const std::string file = dir + "/services.yaml";
+  config::ParamReader root(config::load_yaml_file(file, true), file, "");
+  read_realtime(root, r);
+  if (service == "plant") return r.plant;
+  if (service == "watchdog") return r.watchdog;
+  if (service == "autopilot") return r.autopilot;
+  throw std::invalid_argument("load_realtime_params: no realtime section for service '" + service + "'");
+}
 
 SecurityParams load_security_params(const std::string& dir) {
   SecurityParams s;
@@ -159,6 +195,7 @@ ServiceConfig load_service_config(const std::string& dir) {
   cli.number("discovery_timeout_s", c.cli.discovery_timeout_s, 0.1, 600.0, "s");
   cli.reject_unknown();
   read_security(root, c.security);
+  read_realtime(root, c.realtime);
   root.reject_unknown();
   if (c.autopilot.min_dt_s >= c.autopilot.max_dt_s)
     fail(file, "autopilot.min_dt_s", num(c.autopilot.min_dt_s) + " s is not below autopilot.max_dt_s",

@@ -5,6 +5,7 @@
 #include "config/watchdog_config.hpp"
 #include "dds/qos.hpp"
 #include "model/disturbance.hpp"
+#include "node/realtime.hpp"
 #include "supervision/supervisor.hpp"
 
 namespace dive::node {
@@ -49,11 +50,22 @@ struct SecurityParams {
   bool insecure = false;  // true runs without DDS Security (logged loudly); never in a real vehicle
 };
 
+// services.yaml 'realtime': what --realtime / DIVE_REALTIME does for each service (node/realtime.hpp).
+struct RealtimeServicesParams {
+  // Cyclone's threads at 60, below every loop: its recv thread delivers each sample, and left SCHED_OTHER
+  // it kept the state->command p99 under load at 4.2 ms against 0.6 ms (docs/realtime.md).
+  static constexpr std::int64_t kDdsThreadsPriority = 60;
+  RealtimeParams plant{.priority = 80, .dds_threads_priority = kDdsThreadsPriority};     // the vehicle's clock
+  RealtimeParams watchdog{.priority = 75, .dds_threads_priority = kDdsThreadsPriority};  // above what it supervises
+  RealtimeParams autopilot{.priority = 70, .dds_threads_priority = kDdsThreadsPriority};
+};
+
 struct ServiceConfig {
   PlantServiceParams plant;
   AutopilotServiceParams autopilot;
   CliParams cli;
   SecurityParams security;
+  RealtimeServicesParams realtime;
 };
 
 // Reads <dir>/services.yaml over the defaults; throws config::ConfigError naming the key. Also loads
@@ -64,6 +76,10 @@ ServiceConfig load_service_config(const std::string& config_dir);
 
 // Only the 'security' section of <dir>/services.yaml (validated the same way).
 SecurityParams load_security_params(const std::string& config_dir);
+
+// Only 'realtime.<service>' (service: plant | autopilot | watchdog) of <dir>/services.yaml, validated as
+// load_service_config validates the whole section.
+RealtimeParams load_realtime_params(const std::string& config_dir, const std::string& service);
 
 // Checks across config files. Each throws config::ConfigError "<file>: <key>: <why> (allowed: ...)";
 // `dir` is the config directory the files are named in.

@@ -1,13 +1,16 @@
 #pragma once
 // Closed-loop runner: the World stepped at a fixed sample time, one DepthAutopilot answering each
 // sample -- the same two objects dive-plant and dive-autopilot run over DDS. No DDS, no clock.
-// Used by dive-sim, the tests and the benchmarks.
+// Used by dive-sim, the tests and the benchmarks. SimConfig::controller = lqr flies the watchdog's
+// fixed-gain BackupController alone instead, on the same World and target (dive-sim robustness).
 #include <functional>
 #include <optional>
 
+#include "control/backup_controller.hpp"
 #include "control/depth_autopilot.hpp"
 #include "model/disturbance.hpp"
 #include "model/dive_plane_model.hpp"
+#include "model/environment.hpp"
 #include "sim/metrics.hpp"
 
 namespace dive::sim {
@@ -24,13 +27,19 @@ struct ScenarioParams {
   double divergence_pitch_deg = 45.0;  // a run is aborted as diverged beyond this pitch
 };
 
+// Which law flies the planes: the L1 DepthAutopilot (the paper's, the default) or the LQR backup alone.
+enum class Controller { l1, lqr };
+
 struct SimConfig {
   model::PlantParams plant;
   model::DisturbanceParams disturbance;
   control::L1Params autopilot;
   control::CommandGeneratorParams command;
-  control::MeasurementFilterParams measurement_filter;  // 0 = off (the default; the paper's runs are noise-free)
+  control::StateEstimatorParams estimator;  // none (the default; the paper's runs are noise-free)
   ScenarioParams scenario;
+  model::SensorParams sensor;           // default: perfect measurements (the paper's)
+  Controller controller = Controller::l1;
+  control::BackupParams backup;         // the LQR, when controller = lqr (its `reference` is its generator)
 };
 
 struct SimSample {
@@ -39,7 +48,8 @@ struct SimSample {
   double reference_ft;
   control::Vector2 command_deg;
   model::PlaneAngles command;  // the same in rad, as the planes take it
-  const control::L1Status* status;
+  const control::L1Status* status;  // the L1 law's; nullptr when the LQR flies
+  model::PlaneAngles applied;  // the planes the actuator holds at this sample (rad)
 };
 
 struct SimResult {

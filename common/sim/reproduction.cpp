@@ -1,10 +1,13 @@
 #include "sim/reproduction.hpp"
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
 #include <sstream>
+#include <thread>
 
 namespace dive::sim {
 
@@ -24,17 +27,16 @@ SimConfig config_for_row(const SimConfig& base, const PaperRow& row, const Repro
 }
 
 std::vector<ReproducedRow> reproduce_all(const SimConfig& base, const ReproductionOptions& opt) {
-  std::vector<ReproducedRow> out;
-  auto run = [&](const PaperRow& row, const SimConfig& cfg, std::string variant) {
-    // Wall time is reported, not used: the batch simulator's speed is part of the reproduction record.
-    const auto t0 = std::chrono::steady_clock::now();
-    const SimResult r = run_scenario(cfg);
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    out.push_back({row, std::move(variant), r.metrics, wall});
+  struct Job {
+    const PaperRow* row;
+    SimConfig cfg;
+    std::string variant;
   };
-  for (const PaperRow& row : paper_rows()) {
+  const std::vector<PaperRow> rows = paper_rows();
+  std::vector<Job> jobs;
+  for (const PaperRow& row : rows) {
     const SimConfig cfg = config_for_row(base, row, opt);
-    run(row, cfg, "");
+    jobs.push_back({&row, cfg, ""});
     if (row.table == "4" && row.au <= 0.5) {
       SimConfig wide = cfg;
       const double b = opt.widened_bound;
@@ -43,9 +45,26 @@ std::vector<ReproducedRow> reproduce_all(const SimConfig& base, const Reproducti
       wide.autopilot.omega_bounds.upper = b;
       char label[64];
       std::snprintf(label, sizeof label, "bounds +-%g", b);
-      run(row, wide, label);
+      jobs.push_back({&row, wide, label});
     }
   }
+  std::vector<ReproducedRow> out(jobs.size());
+  std::atomic<std::size_t> next{0};
+  auto worker = [&] {
+    for (std::size_t i; (i = next.fetch_add(1)) < jobs.size();) {
+      // Wall time is reported, not used: the batch simulator's speed is part of the reproduction record.
+      const auto t0 = std::chrono::steady_clock::now();
+      const SimResult r = run_scenario(jobs[i].cfg);
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      out[i] = {*jobs[i].row, jobs[i].variant, r.metrics, wall};
+    }
+  };
+  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+  const std::size_t threads = std::min<std::size_t>(opt.jobs > 0 ? opt.jobs : hw, jobs.size());
+  std::vector<std::jthread> pool;
+  for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();  // this thread is one of the pool
+  pool.clear();  // joins
   return out;
 }
 

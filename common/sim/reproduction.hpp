@@ -12,6 +12,7 @@ struct ReproductionOptions {
   double sample_time_s = 0.001;              // undisturbed cases
   double disturbed_sample_time_s = 0.001;    // Table 5 (converged: 0.5 ms gives the same to 1e-5)
   double widened_bound = 100.0;              // projection bound used for the au <= 0.5 variant rows
+  unsigned jobs = 0;                         // rows run at once (threads); 0 = hardware_concurrency
 };
 
 struct ReproducedRow {
@@ -20,6 +21,9 @@ struct ReproducedRow {
   ManoeuvreMetrics ours;
   double wall_time_s = 0.0;
 };
+
+// The rows are independent runs, so they go to `jobs` threads; the output order is the paper's
+// whatever finishes first (each result lands in its row's slot).
 
 // The scenario config for one paper row on top of the base config (plant/autopilot files).
 SimConfig config_for_row(const SimConfig& base, const PaperRow& row, const ReproductionOptions& opt);

@@ -1,17 +1,34 @@
-// AutopilotNode: the DDS edge of dive-autopilot. The law is control::DepthAutopilot (pure, the same
-// object dive-sim flies); this class only moves samples:
-// - DepthReference: validated (wire, vehicle, the reference gate in reference_gate.hpp); an accepted
-//   one becomes the mission (DepthAutopilot::set_target). The watchdog's re-send counts only for an
-//   autopilot without a mission (node/mission.hpp).
-// - SupervisorEvent: outside NOMINAL the law tracks the backup's applied planes (bumpless hand-back).
-// - VehicleState: validated, converted by the one wire adapter (node/wire.hpp), answered with a
-//   HydroplaneCommand carrying the state's step (lockstep) and an AutopilotStatus.
-// A failed write is counted and logged rate-limited, never fatal: the next state is answered again.
+// AutopilotNode: the DDS edge of dive-autopilot for every vehicle of common.vehicle_ids (issue 12: one
+// participant, one reader per input topic, one writer per output topic, one waitset). Each vehicle is
+// an AutopilotLane (autopilot_lane.hpp: the law, the mission, the answer samples); the node only moves
+// samples and dispatches them by vehicle_id. A sample for a vehicle not served is ignored silently
+// (other processes' vehicles share the topics).
+//
+// Threads (issue 12's latency path): a state is answered on Cyclone's receive thread, from the state
+// reader's on_data_available listener. The lane work is a few microseconds, so this saves the hand-over
+// to the main thread (a wake-up and a context switch). Measured on the loaded 2-core CI machine
+// (dds_loop_latency at 100 Hz, 3 x 3000 samples each): p50 30-120 us lower than the waitset loop, lockstep
+// 2-5x the steps/s; reused take buffers alone made no measurable difference. With DDS Security on, most
+// of what remains over ddsperf's (unsecured) round trip is the security cost, not this loop. The callback takes references and supervisor events first, then the states, all under
+// lanes_mutex_: the same order as the single-threaded loop had, so a reference or mode change that
+// arrived before a state is applied before it. The main thread waits on the reference and event
+// readers and the shutdown guard, takes those under the same mutex (so they act without states too),
+// answers any state the listener left (a safety net: normally none) and beats the heartbeat. Cyclone
+// allows dds_take and dds_write from a listener; the writes never block for long: both output topics
+// are keep_last, and a reliable writer's max_blocking_s bounds the rest (a timeout is counted, the
+// next state is answered again).
+// A failed write is counted and logged rate-limited, never fatal.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
+#include <mutex>
 #include <string>
+#include <string_view>
+#include <unordered_map>
+#include <vector>
 
+#include "autopilot_lane.hpp"
 #include "config/config_loader.hpp"
 #include "control/depth_autopilot.hpp"
 #include "dds/dive_topics.hpp"
@@ -23,7 +40,7 @@
 #include "node/heartbeat.hpp"
 #include "node/service_config.hpp"
 #include "node/vehicle_dds.hpp"
-#include "node/wire.hpp"
+#include "take_buffer.hpp"
 
 namespace dive::autopilot {
 
@@ -35,21 +52,35 @@ class AutopilotNode {
  public:
   AutopilotNode(const node::CommonOptions& common, const std::string& source_id, const sim::SimConfig& sim_cfg,
                 const node::AutopilotServiceParams& svc);
+  ~AutopilotNode();
+  AutopilotNode(const AutopilotNode&) = delete;
+  AutopilotNode& operator=(const AutopilotNode&) = delete;
   // Runs until SIGINT/SIGTERM.
   void run();
 
  private:
-  void take_references();
-  void take_mode();
-  void on_state(const dive_VehicleState& s);
-  void publish_status(const dive_VehicleState& s);
-  void count_invalid(const char* topic, const std::string& why);
-  void count_write_failure(const dds::WriteStatus& w, const char* topic);
+  static void on_state_available(dds_entity_t reader, void* self);
+  // Under lanes_mutex_: references, then supervisor events, then states (answered), each dispatched.
+  void service_inputs_locked();
+  void take_references_locked();
+  void take_mode_locked();
+  void take_states_locked();
+  AutopilotLane* lane_for(const char* vehicle_id, std::size_t capacity);
+  void count_take_error(dds_return_t rc, const char* topic);
+  void count_write_failure(const dds::WriteStatus& w, const char* topic, const AutopilotLane& lane);
 
   const node::CommonOptions& common_;
-  node::AutopilotServiceParams svc_;
-  control::DepthAutopilot autopilot_;
-  node::WireLimits wire_limits_;
+  // Before the DDS entities: the readers (and so the listener) are deleted before the lanes they use.
+  std::mutex lanes_mutex_;
+  std::vector<AutopilotLane> lanes_;
+  std::unordered_map<std::string_view, std::size_t> lane_index_;  // keys view common_.vehicle_ids
+  TakeBuffer<dive_VehicleState> states_;
+  TakeBuffer<dive_DepthReference> references_;
+  TakeBuffer<dive_SupervisorEvent> events_;
+  std::uint64_t write_failures_ = 0, take_errors_ = 0, unreadable_vehicle_ids_ = 0;
+  // Set when a state was answered with a command; the main thread renews the heartbeat on it, so a
+  // frozen or state-blind autopilot goes stale.
+  std::atomic<bool> answered_{false};
 
   node::VehicleDds dds_;
   dds::Reader<dive_SupervisorEvent> mode_reader_;
@@ -58,18 +89,9 @@ class AutopilotNode {
   dds::Writer<dive_HydroplaneCommand> command_writer_;
   dds::Writer<dive_AutopilotStatus> status_writer_;
   dds::WaitSet waitset_;
-  dds::ReadCondition state_ready_, reference_ready_;
+  dds::ReadCondition mode_ready_, reference_ready_;
   dds::ShutdownSignal shutdown_;
-  // Renewed only when a state was answered with a command: a frozen or state-blind autopilot goes stale.
   node::Heartbeat heartbeat_;
-
-  bool has_mission_ = false;  // a request accepted since start (the target before it is "hold depth")
-  std::uint32_t rejected_ = 0;
-  std::uint64_t last_request_id_ = 0, rejected_request_id_ = 0;
-  std::string last_reject_;
-  std::uint64_t command_seq_ = 0, status_seq_ = 0, write_failures_ = 0, take_errors_ = 0, invalid_samples_ = 0;
-  dive_HydroplaneCommand cmd_{};
-  dive_AutopilotStatus st_{};
 };
 
 }  // namespace dive::autopilot

@@ -5,6 +5,7 @@
 #include "autopilot_node.hpp"
 #include "config/config_loader.hpp"
 #include "node/cli_options.hpp"
+#include "node/realtime.hpp"
 #include "node/service_config.hpp"
 
 int main(int argc, char** argv) {
@@ -20,6 +21,7 @@ int main(int argc, char** argv) {
     const auto sim_cfg = dive::config::load_sim_config(common.config_dir);
     const auto svc = dive::node::load_service_config(common.config_dir).autopilot;
     dive::autopilot::AutopilotNode node(common, source_id, sim_cfg, svc);
+    if (const int rc = dive::node::enter_realtime(common, "autopilot", "dive-autopilot")) return rc;
     node.run();
   } catch (const dive::config::ConfigError& e) {
     spdlog::error("{}", e.what());

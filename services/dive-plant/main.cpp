@@ -2,6 +2,7 @@
 // main is wiring: options over services.yaml, configuration (a bad key exits 2), run until signalled.
 #include <spdlog/spdlog.h>
 
+#include "node/realtime.hpp"
 #include "plant_node.hpp"
 
 int main(int argc, char** argv) {
@@ -19,7 +20,7 @@ int main(int argc, char** argv) {
   app.add_option("--disturbance", disturbance, "Disturbance scale (Table 5: 1, 5, 10)")->check(CLI::Range(0.0, 1000.0));
   app.add_option("--seed", seed, "Disturbance seed");
   app.add_option("--initial-depth-m", initial_depth_m, "Depth at start")->check(CLI::Range(0.0, 1000.0));
-  app.add_option("--max-steps", max_steps, "Stop after this many steps (0 = run until signalled)");
+  app.add_option("--max-steps", max_steps, "Stop once every vehicle made this many steps (0 = run until signalled)");
   app.add_option("--environment", environment_file, "Gust steps and sensor model (YAML, see config/profiles)")
       ->check(CLI::ExistingFile);
   CLI11_PARSE(app, argc, argv);
@@ -37,6 +38,7 @@ int main(int argc, char** argv) {
     const auto environment =
         environment_file.empty() ? dive::config::EnvironmentConfig{} : dive::config::load_environment(environment_file);
     dive::plant::PlantNode node(common, sim_cfg, svc, environment);
+    if (const int rc = dive::node::enter_realtime(common, "plant", "dive-plant")) return rc;
     node.run(max_steps);
   } catch (const dive::config::ConfigError& e) {
     spdlog::error("{}", e.what());

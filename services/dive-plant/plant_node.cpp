@@ -2,14 +2,37 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <cstring>
 #include <thread>
 
 #include "dds/strings.hpp"
-#include "model/units.hpp"
 
 namespace dive::plant {
 
-using model::kRadPerDeg;
+namespace {
+
+std::vector<PlantLane> make_lanes(const node::CommonOptions& common, const model::WorldParams& world,
+                                  const node::PlantServiceParams& svc, double speed_ftps) {
+  const bool fleet = common.vehicle_ids.size() > 1;
+  std::vector<PlantLane> lanes;
+  lanes.reserve(common.vehicle_ids.size());
+  for (std::size_t i = 0; i < common.vehicle_ids.size(); ++i) {
+    const auto& id = common.vehicle_ids[i];
+    lanes.emplace_back(id, fleet ? "[" + id + "] " : std::string{}, lane_world(world, i), svc, speed_ftps);
+  }
+  return lanes;
+}
+
+std::vector<std::pair<std::string, std::size_t>> index_lanes(const std::vector<PlantLane>& lanes) {
+  std::vector<std::pair<std::string, std::size_t>> index;
+  index.reserve(lanes.size());
+  for (std::size_t i = 0; i < lanes.size(); ++i) index.emplace_back(lanes[i].vehicle_id(), i);
+  std::sort(index.begin(), index.end());
+  return index;
+}
+
+}  // namespace
 
 model::WorldParams world_params(const sim::SimConfig& sim_cfg, const node::PlantServiceParams& svc,
                                 const config::EnvironmentConfig& environment) {
@@ -22,11 +45,8 @@ PlantNode::PlantNode(const node::CommonOptions& common, const sim::SimConfig& si
     : common_(common),
       svc_(svc),
       lockstep_(svc.mode == "lockstep"),
-      dt_s_(1.0 / svc.rate_hz),
-      speed_ftps_(sim_cfg.plant.speed_ftps),
-      world_(world_params(sim_cfg, svc, environment)),
-      safe_{svc.safe_bow_deg * kRadPerDeg, svc.safe_stern_deg * kRadPerDeg},
-      command_(safe_),
+      lanes_(make_lanes(common, world_params(sim_cfg, svc, environment), svc, sim_cfg.plant.speed_ftps)),
+      lane_index_(index_lanes(lanes_)),
       qos_(dds::load_qos_profiles(common.config_dir + "/qos.yaml")),
       link_(node::make_participant(common), qos_),
       status_topic_(dds::make_topic<dive_PlantStatus>(link_.participant, qos_)),
@@ -35,186 +55,181 @@ PlantNode::PlantNode(const node::CommonOptions& common, const sim::SimConfig& si
       waitset_(link_.participant),
       command_ready_(link_.command_reader),
       shutdown_(waitset_),
-      gate_(link_.command_reader.handle(), node::command_writer_strengths(qos_)),
-      timeout_(svc.command_timeout_s),
-      status_period_(std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(svc.status_period_s))) {
+      gate_(link_.command_reader.handle(), node::command_writer_strengths(qos_)) {
   waitset_.attach(command_ready_);
-  dds::set_string(out_.vehicle_id, common.vehicle_id);
-  dds::set_string(status_.vehicle_id, common.vehicle_id);
-  status_.lockstep = lockstep_;
-  status_.rate_hz = svc.rate_hz;
-  status_.time_multiplier = lockstep_ ? 1.0 : svc.time_multiplier;
-  spdlog::info("dive-plant: vehicle '{}' domain {} mode {} at {} Hz (dt {} s), disturbance {}x, {} gust steps, "
+  const std::string vehicles =
+      lanes_.size() == 1 ? "vehicle '" + lanes_.front().vehicle_id() + "'"
+                         : std::to_string(lanes_.size()) + " vehicles ('" + lanes_.front().vehicle_id() + "' .. '" +
+                               lanes_.back().vehicle_id() + "', disturbance seeds derived per vehicle)";
+  spdlog::info("dive-plant: {} domain {} mode {} at {} Hz (dt {} s), disturbance {}x, {} gust steps, "
                "sensor dropout probability {}",
-               common.vehicle_id, common.domain, svc.mode, svc.rate_hz, dt_s_, sim_cfg.disturbance.scale,
+               vehicles, common.domain, svc.mode, svc.rate_hz, 1.0 / svc.rate_hz, sim_cfg.disturbance.scale,
                environment.gusts.size(), environment.sensor.dropout_probability);
 }
 
 double PlantNode::monotonic_s() const { return std::chrono::duration<double>(Clock::now() - started_).count(); }
 
-// (Re)sends `out_` with a fresh sequence number and stamp. A reader that stops acknowledging (a
-// SIGSTOPped or half-dead peer) can make a reliable write time out; the vehicle keeps running and the
-// missed sample shows as a sequence gap downstream. Any other write error is counted the same way: a
-// plant that stops is worse than a gap.
-void PlantNode::send() {
-  out_.seq = ++seq_;
-  out_.stamp_ns = dds::wall_clock_ns();
-  const auto written = link_.state_writer.try_write(out_);
-  if (written) {
-    ++states_published_;
+void PlantNode::send(PlantLane& lane, const dive_VehicleState& state) {
+  if (lane.state_written(link_.state_writer.try_write(state), link_.state_writer.topic_name()))
     heartbeat_.beat();  // only a plant that publishes is healthy
-  } else if (written.timed_out()) {
-    if (++write_timeouts_ == 1 || write_timeouts_ % 100 == 0)
-      spdlog::warn("state write timed out at step {} (a reader is not acknowledging), {} so far", world_.steps(),
-                   write_timeouts_);
-  } else if (++write_errors_ == 1 || write_errors_ % 100 == 0) {
-    spdlog::error("{} at step {}, {} write errors so far", written.message(link_.state_writer.topic_name()),
-                  world_.steps(), write_errors_);
-  }
 }
 
 // Returns false when the sensor model dropped this sample.
-bool PlantNode::publish() {
-  const auto measured = world_.measure();
-  if (!measured) return false;
-  node::fill_vehicle_state(out_, *measured, world_.applied(), speed_ftps_);
-  out_.step = world_.steps();
-  out_.sim_time_s = sim_time_s();
-  send();
-  lockstep_gate_.published(out_.step);
+bool PlantNode::publish(PlantLane& lane) {
+  const auto* state = lane.measured_state(dds::wall_clock_ns(), Clock::now());
+  if (state == nullptr) return false;
+  send(lane, *state);
   return true;
 }
 
-void PlantNode::publish_status() {
-  status_.seq = ++status_seq_;
-  status_.stamp_ns = dds::wall_clock_ns();
-  status_.step = world_.steps();
-  status_.sim_time_s = sim_time_s();
-  status_.overruns = overruns_;
-  status_.commands_applied = applied_;
-  status_.commands_rejected = rejected_;
-  status_.command_timeouts = timeout_.timeouts();
-  status_.command_timed_out = timeout_.timed_out();
-  status_.state_write_timeouts = write_timeouts_;
-  status_.state_write_errors = write_errors_;
-  status_.states_published = states_published_;
-  status_.sensor_dropped = world_.sensor_dropped();
-  if (const auto w = status_writer_.try_write(status_);
-      !w && (++status_write_failures_ == 1 || status_write_failures_ % 100 == 0))
-    spdlog::warn("{}: {} plant status writes failed so far", w.message(status_writer_.topic_name()),
-                 status_write_failures_);
-  next_status_ = Clock::now() + status_period_;
+void PlantNode::publish_status(PlantLane& lane) {
+  const auto& status = lane.status(dds::wall_clock_ns(), overruns_, Clock::now());
+  lane.status_written(status_writer_.try_write(status), status_writer_.topic_name());
 }
 
-void PlantNode::status_due() {
-  if (Clock::now() >= next_status_) publish_status();
+void PlantNode::statuses_due() {
+  const auto now = Clock::now();
+  for (auto& lane : lanes_)
+    if (lane.status_due(now)) publish_status(lane);
 }
 
-// Takes every pending command; each one allowed and valid becomes the command (and may answer the
-// awaited lockstep step).
+PlantLane* PlantNode::lane_for(const dive_HydroplaneCommand& c) {
+  const std::string_view id(c.vehicle_id, strnlen(c.vehicle_id, sizeof c.vehicle_id));
+  const auto it = std::lower_bound(lane_index_.begin(), lane_index_.end(), id,
+                                   [](const auto& entry, std::string_view key) { return entry.first < key; });
+  if (it == lane_index_.end() || it->first != id) return nullptr;
+  return &lanes_[it->second];
+}
+
+// One sample: the writer gate first, then to its vehicle's lane (none: another plant's vehicle, ignored),
+// the wire checks, and applied. A command that changes the source publishes the lane's status at once.
+// A writer of a strength no configured role has is refused whichever vehicle it names, and counted in the
+// status of its vehicle or, when that is not one of ours, of every vehicle this plant serves: a foreign
+// writer on the domain is everyone's concern (and a typo'd vehicle id must not hide it).
+void PlantNode::dispatch(const dds::Sample<dive_HydroplaneCommand>& sample) {
+  if (!sample.info.valid_data) return;
+  const auto& c = sample.data;
+  PlantLane* lane = lane_for(c);
+  if (const auto verdict = gate_.judge(sample.info.publication_handle); !verdict.allowed) {
+    const auto writer = static_cast<std::uint64_t>(sample.info.publication_handle);
+    if (lane != nullptr) {
+      lane->command_foreign(c, writer, verdict.strength, verdict.first_sample, gate_.refused_writers());
+    } else {
+      for (auto& l : lanes_) l.command_foreign(c, writer, verdict.strength, verdict.first_sample, gate_.refused_writers());
+    }
+    return;
+  }
+  if (lane == nullptr) return;
+  if (!node::finite(c)) return lane->command_nonfinite(c);
+  if (const auto why = node::invalid_reason(c); !why.empty()) return lane->command_invalid(c, why);
+  if (lane->apply_command(c, monotonic_s(), dds::wall_clock_ns())) publish_status(*lane);
+}
+
+// Takes every pending command (in batches of the reader's size; at most one batch per lane and one
+// more per call, so a flood cannot starve the tick).
 void PlantNode::take_commands() {
-  if (link_.command_reader.try_take_samples(batch_) < 0 && (++take_errors_ == 1 || take_errors_ % 100 == 0))
-    spdlog::error("taking commands failed, {} times so far", take_errors_);
-  for (const auto& sample : batch_) {
-    if (!sample.info.valid_data) continue;
-    const auto& c = sample.data;
-    if (const auto verdict = gate_.judge(sample.info.publication_handle); !verdict.allowed) {
-      ++foreign_;
-      status_.commands_foreign = foreign_;
-      status_.foreign_command_writers = gate_.refused_writers();
-      if (verdict.first_sample || foreign_ % 1000 == 0)
-        spdlog::warn("refused command from writer {:#x} with ownership strength {} (not a configured one; "
-                     "claims source '{}'), {} refused so far",
-                     sample.info.publication_handle, verdict.strength ? std::to_string(*verdict.strength) : "unknown",
-                     node::sanitized(c.source_id), foreign_);
-      continue;
+  constexpr std::size_t kTakeBatch = dds::Reader<dive_HydroplaneCommand>::kBatch;
+  for (std::size_t batches = 0; batches <= lanes_.size(); ++batches) {
+    const auto n = link_.command_reader.try_take_samples(batch_, kTakeBatch);
+    if (n < 0) {
+      if (++take_errors_ == 1 || take_errors_ % 100 == 0)
+        spdlog::error("taking commands failed, {} times so far", take_errors_);
+      return;
     }
-    if (!node::finite(c)) {
-      ++rejected_;
-      spdlog::warn("rejected non-finite command from '{}' (seq {}), {} so far", node::sanitized(c.source_id), c.seq,
-                   rejected_);
-      continue;
-    }
-    if (const auto why = node::invalid_reason(c); !why.empty()) {
-      ++rejected_;
-      if (rejected_ == 1 || rejected_ % 100 == 0)
-        spdlog::warn("rejected command (seq {}): {}, {} so far", c.seq, why, rejected_);
-      continue;
-    }
-    if (dds::get_string(c.vehicle_id) != common_.vehicle_id) continue;
-    apply_command(c);
+    for (const auto& sample : batch_) dispatch(sample);
+    if (static_cast<std::size_t>(n) < kTakeBatch) return;
   }
 }
 
-void PlantNode::apply_command(const dive_HydroplaneCommand& c) {
-  command_ = {c.bow_rad, c.stern_rad};
-  ++applied_;
-  const std::string src = dds::get_string(c.source_id);
-  if (const auto change = source_.observe(src)) {
-    const auto changed_ns = dds::wall_clock_ns();
-    spdlog::info("command source '{}' -> '{}' at step {} (wall {} ns)", change->previous, change->current,
-                 world_.steps(), changed_ns);
-    dds::set_string_truncated(status_.previous_command_source, change->previous);
-    dds::set_string_truncated(status_.command_source, change->current);
-    status_.command_source_changes = source_.changes();
-    status_.source_changed_ns = changed_ns;
-    status_.source_changed_step = world_.steps();
-    publish_status();  // at once: take-over latency is measured from this stamp
-  }
-  if (timeout_.on_command(monotonic_s())) spdlog::info("commands from '{}' resumed", src);
-  lockstep_gate_.on_command(c.step);
+bool PlantNode::all_done(std::uint64_t max_steps) const {
+  if (max_steps == 0) return false;
+  return std::all_of(lanes_.begin(), lanes_.end(), [&](const PlantLane& l) { return l.steps() >= max_steps; });
 }
 
-void PlantNode::apply_timeout() {
-  const double now_s = monotonic_s();
-  if (timeout_.check(now_s))
-    spdlog::warn("no valid command for {:.3f} s: planes to safe angles", timeout_.age_s(now_s));
-  if (timeout_.timed_out()) command_ = safe_;
+// Lockstep: steps the lane once, and on until a state is published (a sample the sensor model dropped
+// awaits no answer), unless it reached max_steps.
+void PlantNode::advance_lockstep(PlantLane& lane, std::uint64_t max_steps) {
+  do {
+    if (max_steps > 0 && lane.steps() >= max_steps) return;
+    lane.step();
+  } while (!publish(lane));
 }
 
-// Lockstep: waits for the command answering the published step, republishing the state for late
-// joiners on every wake without it. False when shut down first.
-bool PlantNode::wait_for_answer() {
-  const auto resend = std::chrono::duration_cast<dds::Duration>(std::chrono::duration<double>(svc_.lockstep_resend_s));
-  take_commands();
-  while (!lockstep_gate_.answered() && !shutdown_.requested()) {
-    waitset_.wait(resend);
+void PlantNode::run_realtime(std::uint64_t max_steps) {
+  const auto period =
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / svc_.rate_hz / svc_.time_multiplier));
+  auto next = Clock::now() + period;
+  for (auto& lane : lanes_) publish(lane);
+  auto tick_ended = Clock::now();
+  Clock::duration last_tick = Clock::duration::zero();
+  while (!shutdown_.requested() && !all_done(max_steps)) {
+    std::this_thread::sleep_until(next);  // absolute deadline: no drift
+    const auto woke = Clock::now();
+    next += period;
+    if (woke > next) {  // overran a whole period: count it, do not try to catch up
+      ++overruns_;
+      log_overrun(woke, woke - (next - period), last_tick, woke - tick_ended);
+      next = woke + period;
+    }
     take_commands();
-    if (!lockstep_gate_.answered()) send();
-    status_due();
+    const double now_s = monotonic_s();
+    for (auto& lane : lanes_) {
+      if (max_steps > 0 && lane.steps() >= max_steps) continue;
+      lane.apply_timeout(now_s);
+      lane.step();
+      publish(lane);
+    }
+    statuses_due();
+    tick_ended = Clock::now();
+    last_tick = tick_ended - woke;
   }
-  return lockstep_gate_.answered();
+}
+
+// Says when and by how much, and whether the tick itself ran long (a blocked write) or the thread woke
+// late (the scheduler): the counter alone cannot tell a join-time stall from a starved core.
+// The time is CLOCK_MONOTONIC (steady_clock), as cyclictest's spike stamps, to line the two up.
+void PlantNode::log_overrun(Clock::time_point woke, Clock::duration late, Clock::duration last_tick,
+                            Clock::duration slept) const {
+  const auto ms = [](Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); };
+  if (overruns_ <= kOverrunsLogged || overruns_ % 100 == 0)
+    spdlog::warn("dive-plant: overrun {} at {:.3f} s (monotonic {:.6f} s): woke {:.1f} ms after its deadline "
+                 "(period {:.1f} ms); the tick before took {:.1f} ms, then slept {:.1f} ms",
+                 overruns_, monotonic_s(), std::chrono::duration<double>(woke.time_since_epoch()).count(), ms(late),
+                 1e3 / svc_.rate_hz / svc_.time_multiplier, ms(last_tick), ms(slept));
+}
+
+// Lockstep: each lane advances as soon as the command answering its published step arrived; a lane
+// still waiting republishes its state every lockstep_resend_s (late joiners).
+void PlantNode::run_lockstep(std::uint64_t max_steps) {
+  const auto resend = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(svc_.lockstep_resend_s));
+  for (auto& lane : lanes_)
+    if (!publish(lane)) advance_lockstep(lane, max_steps);
+  while (!shutdown_.requested() && !all_done(max_steps)) {
+    take_commands();
+    auto now = Clock::now();
+    auto wake = now + resend;
+    for (auto& lane : lanes_) {
+      if (max_steps > 0 && lane.steps() >= max_steps) continue;
+      if (lane.lockstep_answered()) {
+        advance_lockstep(lane, max_steps);
+      } else if (now - lane.last_sent() >= resend) {
+        send(lane, lane.resent_state(dds::wall_clock_ns(), now));
+      }
+      wake = std::min(wake, lane.last_sent() + resend);
+    }
+    statuses_due();
+    if (all_done(max_steps)) break;
+    waitset_.wait(std::chrono::duration_cast<dds::Duration>(std::max(wake - Clock::now(), Clock::duration::zero())));
+  }
 }
 
 void PlantNode::run(std::uint64_t max_steps) {
-  const auto period =
-      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(dt_s_ / svc_.time_multiplier));
-  auto next = Clock::now() + period;
-  bool published = publish();
-  while (!shutdown_.requested() && !(max_steps > 0 && world_.steps() >= max_steps)) {
-    if (lockstep_ && published) {
-      if (!wait_for_answer()) break;
-    } else if (!lockstep_) {
-      std::this_thread::sleep_until(next);  // absolute deadline: no drift
-      next += period;
-      if (Clock::now() > next) {  // overran a whole period: count it, do not try to catch up
-        ++overruns_;
-        next = Clock::now() + period;
-      }
-      take_commands();
-      apply_timeout();
-    }
-    world_.step(command_, dt_s_);
-    published = publish();
-    status_due();
-  }
-  publish_status();  // the final counters, for a recorder still running (the soak stops it last)
+  if (lockstep_) run_lockstep(max_steps);
+  else run_realtime(max_steps);
+  // The final counters, for a recorder still running (the soak stops it last).
+  for (auto& lane : lanes_) publish_status(lane);
   status_writer_.wait_for_acks(std::chrono::milliseconds(500));
-  spdlog::info("dive-plant: stopped after {} steps ({:.1f} s simulated), {} overruns, {} rejected commands, "
-               "{} command timeouts, {} state write timeouts, {} state write errors, {} samples dropped by the sensor "
-               "model, {} commands applied, {} command source changes, {} commands refused from {} foreign writers",
-               world_.steps(), sim_time_s(), overruns_, rejected_, timeout_.timeouts(), write_timeouts_, write_errors_,
-               world_.sensor_dropped(), applied_, source_.changes(), foreign_, gate_.refused_writers());
+  for (const auto& lane : lanes_) lane.log_summary(overruns_, gate_.refused_writers());
 }
 
 }  // namespace dive::plant

@@ -1,24 +1,31 @@
-// PlantNode: the DDS edge of dive-plant, the vehicle emulator. The vehicle is model::World (pure, the
-// object dive-sim steps); the command rules are node/plant_protocol.hpp. This class moves samples:
-// - It publishes the state (through the sensor model: a dropped sample is simply not published; in
-//   lockstep the plant then advances on the last command, as a vehicle would).
-// - It applies received hydroplane commands: only from writers offering a configured ownership
-//   strength (qos.yaml command* profiles, read from the matched publication's QoS) and only when every
-//   field is valid (node/wire.hpp); others are counted (PlantStatus commands_foreign /
-//   commands_rejected) and logged rate-limited. No valid command for command_timeout_s -> safe angles.
-// - realtime: steps on monotonic absolute deadlines (overruns counted, never caught up); lockstep:
-//   advances one step only when the command answering the current step arrived, republishing the
-//   state every lockstep_resend_s for late joiners.
-// - PlantStatus (counters, who commands the planes and since when) goes out every status_period_s of
-//   wall time and at once on every command-source change. The loop never dies of a DDS error: a failed
-//   write is counted, reported in PlantStatus and a rate-limited log line, and the vehicle keeps running.
-//   The heartbeat is renewed after successful state writes.
+// PlantNode: the DDS edge of dive-plant, the vehicle emulator, for every vehicle of --vehicle/--vehicles.
+// Each vehicle is a PlantLane (plant_lane.hpp: its model::World, command rules and counters); this class
+// owns the DDS entities -- one participant, one state writer, one command reader, one status writer for
+// all lanes (each lane writes its own instance, the key is vehicle_id) -- and moves samples:
+// - It publishes each lane's state (through the sensor model: a dropped sample is simply not published;
+//   in lockstep the lane then advances on the last command, as a vehicle would).
+// - It takes the pending hydroplane commands in one batch and dispatches them by vehicle_id (a vehicle
+//   it does not serve is ignored silently: other plants' vehicles share the topic). A lane applies only
+//   commands from writers offering a configured ownership strength (qos.yaml command* profiles, read from
+//   the matched publication's QoS, judged per sample) and only when every field is valid
+//   (node/wire.hpp); others are counted (PlantStatus commands_foreign / commands_rejected) and logged
+//   rate-limited. No valid command for command_timeout_s -> safe angles.
+// - realtime: one tick on monotonic absolute deadlines steps every lane and publishes every lane's
+//   state (overruns counted per tick, never caught up, reported in every lane's status); lockstep: each
+//   lane advances one step as soon as the command answering its current step arrived, republishing its
+//   state every lockstep_resend_s for late joiners. --max-steps applies per lane; run returns when
+//   every lane reached it.
+// - PlantStatus (counters, who commands the planes and since when) goes out per lane every
+//   status_period_s of wall time and at once on every command-source change. The loop never dies of a
+//   DDS error: a failed write is counted, reported in PlantStatus and a rate-limited log line, and the
+//   vehicles keep running. The heartbeat (one per process) is renewed after successful state writes.
 #pragma once
 
 #include <chrono>
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "config/config_loader.hpp"
@@ -33,6 +40,7 @@
 #include "node/plant_protocol.hpp"
 #include "node/service_config.hpp"
 #include "node/wire.hpp"
+#include "plant_lane.hpp"
 
 namespace dive::plant {
 
@@ -44,29 +52,32 @@ class PlantNode {
  public:
   PlantNode(const node::CommonOptions& common, const sim::SimConfig& sim_cfg, const node::PlantServiceParams& svc,
             const config::EnvironmentConfig& environment);
-  // Runs until SIGINT/SIGTERM, or until max_steps steps (0 = no limit).
+  // Runs until SIGINT/SIGTERM, or until every lane made max_steps steps (0 = no limit).
   void run(std::uint64_t max_steps);
 
  private:
-  using Clock = std::chrono::steady_clock;
-  void send();
-  bool publish();
-  void publish_status();
-  void status_due();
+  using Clock = PlantLane::Clock;
+  void run_realtime(std::uint64_t max_steps);
+  void log_overrun(Clock::time_point woke, Clock::duration late, Clock::duration last_tick,
+                   Clock::duration slept) const;
+  void run_lockstep(std::uint64_t max_steps);
+  void send(PlantLane& lane, const dive_VehicleState& state);
+  bool publish(PlantLane& lane);
+  void advance_lockstep(PlantLane& lane, std::uint64_t max_steps);
+  void publish_status(PlantLane& lane);
+  void statuses_due();
   void take_commands();
-  void apply_command(const dive_HydroplaneCommand& c);
-  void apply_timeout();
-  bool wait_for_answer();
-  [[nodiscard]] double sim_time_s() const { return static_cast<double>(world_.steps()) * dt_s_; }
+  void dispatch(const dds::Sample<dive_HydroplaneCommand>& sample);
+  [[nodiscard]] PlantLane* lane_for(const dive_HydroplaneCommand& c);
+  [[nodiscard]] bool all_done(std::uint64_t max_steps) const;
   [[nodiscard]] double monotonic_s() const;
 
   const node::CommonOptions& common_;
   node::PlantServiceParams svc_;
   bool lockstep_;
-  double dt_s_;
-  double speed_ftps_;
-  model::World world_;
-  model::PlaneAngles safe_, command_;
+  std::vector<PlantLane> lanes_;
+  // (vehicle_id, index in lanes_), sorted by id: a command finds its lane without building a string.
+  std::vector<std::pair<std::string, std::size_t>> lane_index_;
 
   dds::QosProfiles qos_;
   node::PlantLink link_;
@@ -80,20 +91,11 @@ class PlantNode {
   // strengths drive the planes; the strength is read from the matched publication's QoS, never from
   // the sample (source_id is the sender's claim).
   node::CommandWriterGate gate_;
-
-  node::LockstepGate lockstep_gate_;
-  node::CommandTimeout timeout_;
-  node::CommandSourceTracker source_;
   Clock::time_point started_ = Clock::now();
-  Clock::duration status_period_;
-  Clock::time_point next_status_ = Clock::now();
 
-  dive_VehicleState out_{};
-  dive_PlantStatus status_{};
-  std::vector<dds::Sample<dive_HydroplaneCommand>> batch_;
-  std::uint64_t seq_ = 0, write_timeouts_ = 0, write_errors_ = 0, states_published_ = 0;
-  std::uint64_t rejected_ = 0, overruns_ = 0, applied_ = 0, foreign_ = 0, take_errors_ = 0;
-  std::uint64_t status_seq_ = 0, status_write_failures_ = 0;
+  std::vector<dds::Sample<dive_HydroplaneCommand>> batch_;  // reused: no allocation per take
+  static constexpr std::uint64_t kOverrunsLogged = 20;  // each of the first, then every 100th
+  std::uint64_t overruns_ = 0, take_errors_ = 0;
 };
 
 }  // namespace dive::plant

@@ -1,6 +1,8 @@
 // dive-sim: batch closed-loop simulator (no DDS), faster than real time.
 //   dive-sim run [options]      one manoeuvre, metrics as text or JSON, optional CSV trace
 //   dive-sim reproduce          the paper's Tables 1-5 side by side, also into docs/reproduction.md
+//   dive-sim campaign           Monte-Carlo seeds x sea states of supervised runs (campaign_command.cpp)
+//   dive-sim robustness         L1 vs LQR: delay margin, rate limit, noise (robustness_command.hpp)
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
@@ -9,9 +11,11 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
+#include "campaign_command.hpp"
 #include "config/config_loader.hpp"
 #include "model/units.hpp"
 #include "node/install_paths.hpp"
+#include "robustness_command.hpp"
 #include "sim/reproduction.hpp"
 
 namespace {
@@ -118,9 +122,10 @@ int run_command(const RunOptions& o) {
   return 0;
 }
 
-int reproduce_command(const std::string& config_dir, const std::string& out_path) {
+int reproduce_command(const std::string& config_dir, const std::string& out_path, unsigned jobs) {
   const dive::sim::SimConfig base = dive::config::load_sim_config(config_dir);
-  const dive::sim::ReproductionOptions opt;
+  dive::sim::ReproductionOptions opt;
+  opt.jobs = jobs;
   const auto rows = dive::sim::reproduce_all(base, opt);
   const std::string tables = dive::sim::render_markdown(rows, opt);
   std::cout << tables;
@@ -175,6 +180,11 @@ int main(int argc, char** argv) {
   std::string out_path = "docs/reproduction.md";
   auto* rep = app.add_subcommand("reproduce", "Run every case of the paper's Tables 1-5, paper vs ours");
   rep->add_option("--out", out_path, "Markdown file to update ('' = print only)")->capture_default_str();
+  unsigned jobs = 0;
+  rep->add_option("--jobs", jobs, "Rows simulated at once (threads; 0 = one per hardware thread)")
+      ->capture_default_str();
+  auto* campaign = dive::sim_cli::add_campaign_command(app);  // dive-sim campaign: campaign_command.cpp
+  const auto robustness = dive::sim_cli::add_robustness_command(app);
 
   try {
     app.parse(argc, argv);
@@ -184,7 +194,9 @@ int main(int argc, char** argv) {
   }
   try {
     if (*run) return run_command(o);
-    return reproduce_command(o.config_dir, out_path);
+    if (*campaign) return dive::sim_cli::run_campaign_command(o.config_dir);
+    if (*robustness->sub) return robustness->run(o.config_dir);
+    return reproduce_command(o.config_dir, out_path, jobs);
   } catch (const dive::config::ConfigError& e) {
     std::cerr << "dive-sim: " << e.what() << '\n';
     return kExitUsage;

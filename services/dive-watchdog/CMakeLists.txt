@@ -1,3 +1,3 @@
-add_executable(dive-watchdog main.cpp watchdog_node.cpp)
+add_executable(dive-watchdog main.cpp watchdog_node.cpp watchdog_lane.cpp)
 target_link_libraries(dive-watchdog PRIVATE dive_node)
 install(TARGETS dive-watchdog RUNTIME DESTINATION bin)

@@ -5,6 +5,7 @@
 #include "config/config_loader.hpp"
 #include "config/watchdog_config.hpp"
 #include "node/cli_options.hpp"
+#include "node/realtime.hpp"
 #include "node/service_config.hpp"
 #include "watchdog_node.hpp"
 
@@ -20,6 +21,7 @@ int main(int argc, char** argv) {
     const auto svc = dive::node::load_service_config(common.config_dir);
     const auto wd = dive::config::load_watchdog_config(common.config_dir);
     dive::watchdog::WatchdogNode node(common, sim_cfg, svc, wd);
+    if (const int rc = dive::node::enter_realtime(common, "watchdog", "dive-watchdog")) return rc;
     node.run();
   } catch (const dive::config::ConfigError& e) {
     spdlog::error("{}", e.what());

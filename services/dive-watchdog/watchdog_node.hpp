@@ -1,30 +1,26 @@
-// WatchdogNode: the DDS edge of the watchdog. Reads vehicle state, autopilot status, references and
-// operator requests; runs the backup controller on every state; feeds the pure Supervisor; publishes
-// the backup's commands (standby or override writer) and every mode change.
-// - In NOMINAL the backup's command goes out on a standby writer (ownership strength below the
-//   autopilot's), so if the autopilot's writer dies the plant falls to the backup by DDS exclusive
-//   ownership even before the watchdog notices.
-// - In BACKUP/SAFE it goes out on an override writer stronger than the autopilot: a live but
-//   diverging or restarted autopilot cannot drive until the supervisor hands the planes back.
-// - Hold and recovery timers run on the vehicle's (simulated) time, so lockstep soaks and
-//   time-multiplied runs judge the dynamics as in real time; sample ages (deadlines) are wall time.
-//   Vehicle time goes through control::SampleClock: a restarted plant (time going back) restarts the
-//   supervisor and the backup (TIME_RESET), and the timers run on a timeline that never goes back.
-// - The mission is the latest request the autopilot accepted (from its status), whoever sent it and
-//   whatever its id; it is re-sent only to an autopilot that reports none (node/mission.hpp).
-// - Outside NOMINAL the override command is rewritten every wait slice even without new states, so
-//   ownership and the writer's lease hold for as long as BACKUP or SAFE lasts.
+// WatchdogNode: the DDS edge of the watchdog for every vehicle this process serves
+// (CommonOptions::vehicle_ids). One participant, one reader per topic (vehicle state, autopilot status,
+// operator requests), one standby and one override command writer, the reference and event writers,
+// one waitset and one thread; every sample is dispatched by its vehicle_id to that vehicle's
+// WatchdogLane (watchdog_lane.hpp), which holds the per-vehicle safety chain. A sample for a vehicle
+// not served here is ignored silently: other watchdogs' vehicles share the topics.
+// - A lane runs its cycle (supervisor update) when a sample of its vehicle arrived, when the wait timed
+//   out, or at the latest one wait slice after its last cycle, so a fleet's traffic costs O(samples)
+//   and a quiet vehicle is still judged every slice.
+// - Autopilot liveliness is judged per status writer (several autopilot processes may serve this
+//   watchdog's vehicles): a lane's autopilot is alive while the writer of its latest status is.
+// - The heartbeat is per process: it beats while any lane answers states.
 #pragma once
 
-#include <array>
 #include <chrono>
-#include <optional>
+#include <map>
+#include <string>
+#include <string_view>
+#include <vector>
 
 #include "config/config_loader.hpp"
 #include "config/watchdog_config.hpp"
 #include "control/awake_clock.hpp"
-#include "control/backup_controller.hpp"
-#include "control/sample_clock.hpp"
 #include "dds/dive_topics.hpp"
 #include "dds/reader.hpp"
 #include "dds/shutdown.hpp"
@@ -33,9 +29,7 @@
 #include "node/cli_options.hpp"
 #include "node/service_config.hpp"
 #include "node/vehicle_dds.hpp"
-#include "node/wire.hpp"
-#include "supervision/reference_model.hpp"
-#include "supervision/supervisor.hpp"
+#include "watchdog_lane.hpp"
 
 namespace dive::watchdog {
 
@@ -49,28 +43,17 @@ class WatchdogNode {
  private:
   using Clock = std::chrono::steady_clock;
 
-  bool take_operator_resume();
-  void adopt_mission_from_ack();
-  void resend_mission_if_missing();
-  void take_status();
-  void on_state(const dive_VehicleState& s, bool nominal);
-  // Not const: it pairs statuses with states by step (the rings below) for the hand-back gap.
-  [[nodiscard]] supervision::SupervisorInputs inputs(bool operator_resume);
-  void publish(const supervision::SupervisorDecision& decision);
-  void take_planes_now(supervision::Mode mode);
-  void hold_planes_without_state();
-  void write_override();
-  void restart_on_time_reset();
-  [[nodiscard]] double seconds_since(Clock::time_point t) const;
+  // The lane serving `vehicle_id`, or nullptr (not this process's vehicle).
+  [[nodiscard]] WatchdogLane* lane_for(std::string_view vehicle_id);
+  template <std::size_t N>
+  [[nodiscard]] WatchdogLane* lane_for(const char (&vehicle_id)[N]);
+  void take_operator_requests();
+  void take_statuses();
+  void take_states();
   double awake_now_s();
-
-  const node::CommonOptions& common_;
-  const node::ServiceConfig& svc_;
-  model::DivePlaneModel nominal_model_;
-  control::BackupController backup_;
-  supervision::Supervisor supervisor_;
-  supervision::ReferenceModelResponse envelope_;
-  model::PlaneAngles safe_;
+  void poll_status_liveliness();
+  void mark_status_writer(std::uint64_t publication_handle, bool alive);
+  [[nodiscard]] bool status_writer_alive(std::uint64_t publication_handle) const;
 
   node::VehicleDds dds_;
   dds::Topic<dive_OperatorRequest> request_topic_;  // the watchdog's alone: operator resume requests
@@ -79,43 +62,30 @@ class WatchdogNode {
   dds::Reader<dive_OperatorRequest> request_reader_;
   dds::Writer<dive_HydroplaneCommand> standby_writer_;
   dds::Writer<dive_HydroplaneCommand> override_writer_;
-  dds::Writer<dive_DepthReference> reference_writer_;  // holds the mission for a restarted autopilot
+  dds::Writer<dive_DepthReference> reference_writer_;
   dds::Writer<dive_SupervisorEvent> event_writer_;
   dds::WaitSet waitset_;
   dds::ReadCondition state_ready_, status_ready_, request_ready_;
   dds::ShutdownSignal shutdown_;
+  LaneWriters writers_;
+
+  model::DivePlaneModel nominal_model_;
+  InvalidSamples invalid_;
+  std::vector<WatchdogLane> lanes_;                        // in --vehicles order
+  std::map<std::string, std::size_t, std::less<>> lane_index_;  // vehicle id -> lanes_ index
+  std::vector<bool> lane_touched_;                         // a sample of that lane this cycle
+  // A cycle's samples and the batch they are taken in, reused from cycle to cycle (their capacity stays).
+  std::vector<dds::Sample<dive_VehicleState>> states_, state_batch_;
+  std::vector<dds::Sample<dive_AutopilotStatus>> statuses_, status_batch_;
+  std::vector<dds::Sample<dive_OperatorRequest>> requests_, request_batch_;
 
   Clock::time_point started_at_ = Clock::now();
-  std::optional<Clock::time_point> last_resend_, last_override_write_;
-  std::optional<double> last_state_at_s_, last_status_at_s_;     // on awake_
-  control::SampleClock clock_;
   control::AwakeClock awake_;  // ages are judged on the time this watchdog ran
-  double status_deadline_s_;
   node::Heartbeat heartbeat_;  // renewed on every state answered: a frozen or state-blind watchdog goes stale
-  std::optional<std::string> time_reset_detail_;  // set by on_state, acted on by run()
-  std::optional<dive_VehicleState> last_state_;
-  std::optional<dive_AutopilotStatus> last_status_;
-  // inputs(): planes by step, so the hand-back gap compares the law's answer to state s with the planes
-  // applied in state s (status.step == state.step), never samples of different steps.
-  struct PlanesAtStep {
-    std::uint64_t step = 0;
-    double bow_rad = 0.0, stern_rad = 0.0;
-  };
-  static constexpr std::size_t kGapRingSize = 64;  // > the states that can arrive between two pairings
-  std::array<std::optional<PlanesAtStep>, kGapRingSize> applied_by_step_{}, law_by_step_{};
-  double command_gap_rad_ = 0.0;  // of the newest paired step
-  std::optional<double> target_ft_;
-  std::optional<dive_DepthReference> mission_;
-  double envelope_error_m_ = 0.0;
-  dive_HydroplaneCommand cmd_{};
-  dive_SupervisorEvent event_{};
-  std::uint64_t cmd_seq_ = 0, event_seq_ = 0, override_write_failures_ = 0, take_errors_ = 0;
-  bool override_registered_ = false;
-  double last_debug_s_ = -1.0;
-  // Wire validation (node/wire.hpp): a sample failing it is dropped, counted and logged (rate-limited).
-  node::WireLimits wire_limits_{0.0};  // set from sim.yaml's plane limit in the constructor
-  std::uint64_t invalid_samples_ = 0;
-  void count_invalid(const char* topic, const std::string& why);
+  std::uint64_t take_errors_ = 0;
+  // Autopilot liveliness by status writer (poll_status_liveliness): the writers seen losing it, a few.
+  std::vector<std::uint64_t> dead_status_writers_;
+  bool any_status_writer_alive_ = false;
 };
 
 }  // namespace dive::watchdog

@@ -44,7 +44,7 @@ int depth_command(const node::CommonOptions& o, const DepthArgs& a) {
   auto status_topic = dds::make_topic<dive_AutopilotStatus>(s.participant, s.qos);
   dds::Reader<dive_AutopilotStatus> status_reader(s.participant, status_topic,
                                                  dds::profile_for<dive_AutopilotStatus>(s.qos));
-  s.state_reader.take();  // only states after the request count
+  (void)s.state_reader.take_latest();  // only states after the request count (all of them, any vehicle)
   dive_DepthReference ref{};
   dds::set_string(ref.vehicle_id, o.vehicle_id);
   ref.stamp_ns = dds::wall_clock_ns();

@@ -2,10 +2,14 @@
 // 3 no autopilot discovered. Global options (--domain, --config, ...) go before or after the subcommand.
 //   divectl depth 30 [--unit ft|m] [--wait] [--timeout-s 300] [--json]
 //   divectl watch [--once] [--json] [--rate-hz N]
+//   divectl watch --fleet [--vehicles LIST] [--duration-s S] [--json] [--rate-hz N]
 //   divectl status [--json]
 //   divectl resume
+#include <cstdlib>
+#include <algorithm>
 #include <exception>
 #include <iostream>
+#include <string_view>
 
 #include "commands.hpp"
 #include "node/cli_options.hpp"
@@ -31,6 +35,9 @@ int main(int argc, char** argv) {
   w->add_flag("--once", watch.once, "Print one sample and exit");
   w->add_flag("--json", watch.json, "JSON lines");
   w->add_option("--rate-hz", watch.rate_hz, "Print rate")->check(CLI::Range(0.01, 100.0));
+  w->add_flag("--fleet", watch.fleet, "Every vehicle on the domain (or those of --vehicles), one row each");
+  w->add_option("--duration-s", watch.duration_s, "--fleet: exit after this many seconds (--json: one final object)")
+      ->check(CLI::PositiveNumber);
   auto* st = app.add_subcommand("status", "Show the plant and autopilot status");
   st->add_flag("--json", status_json, "One JSON object");
   auto* rs = app.add_subcommand("resume", "Operator acknowledgement: let the watchdog leave BACKUP/SAFE");
@@ -40,10 +47,31 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? ctl::kOk : ctl::kUsage;
   }
   dive::node::apply_logging(common);
+  // --vehicles names a fleet: only watch --fleet takes more than one vehicle; the others address one.
+  // A list on the command line is the user's; DIVE_VEHICLES alone is the services' fleet (a compose file or a
+  // shell exports it for them): it filters watch --fleet, and the other commands address --vehicle
+  // (or the list's first) as CommonOptions resolved it.
+  const bool list_on_command_line = std::any_of(argv + 1, argv + argc, [](const char* arg) {
+    return std::string_view(arg).starts_with("--vehicles");
+  });
+  const char* env_list = std::getenv("DIVE_VEHICLES");
+  const bool vehicles_given = list_on_command_line || (env_list != nullptr && *env_list != '\0');
+  if (watch.fleet) {
+    if (vehicles_given) watch.only_vehicles = common.vehicle_ids;
+  } else if (list_on_command_line && common.vehicle_ids.size() > 1) {
+    std::cerr << "divectl: " << (*w ? "watch" : *d ? "depth" : *rs ? "resume" : "status")
+              << " addresses one vehicle (--vehicle ID); " << common.vehicle_ids.size()
+              << " were given with --vehicles (watch --fleet shows many)\n";
+    return ctl::kUsage;
+  }
+  if (watch.duration_s > 0 && !watch.fleet) {
+    std::cerr << "divectl: --duration-s goes with watch --fleet\n";
+    return ctl::kUsage;
+  }
   if (const int rc = dive::node::check_security(common, "operator", "divectl")) return rc;
   try {
     if (*d) return ctl::depth_command(common, depth);
-    if (*w) return ctl::watch_command(common, watch);
+    if (*w) return watch.fleet ? ctl::fleet_watch_command(common, watch) : ctl::watch_command(common, watch);
     if (*rs) return ctl::resume_command(common);
     return ctl::status_command(common, status_json);
   } catch (const std::exception& e) {

@@ -3,6 +3,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <string>
 
 #include "commands.hpp"
 #include "dds/strings.hpp"
@@ -34,6 +35,28 @@ std::optional<T> newest_in_history(const dds::Reader<T>& reader, Keep keep, std:
 
 constexpr std::chrono::milliseconds kHistoryFirst{500}, kHistoryQuiet{100}, kHistoryCap{1000};
 
+// The newest sample of `vehicle` on a periodic topic: waits up to `wait` for the first one of it (other
+// vehicles' samples do not end the wait), then takes what else is there and keeps the newest.
+template <typename T>
+std::optional<T> newest_of_vehicle(const dds::Reader<T>& reader, const std::string& vehicle,
+                                   std::chrono::milliseconds wait) {
+  constexpr std::size_t kBatch = 256;
+  std::optional<T> newest;
+  const auto give_up = std::chrono::steady_clock::now() + wait;
+  while (true) {
+    for (auto batch = reader.take(kBatch); !batch.empty(); batch = reader.take(kBatch)) {
+      for (const auto& x : batch)
+        if (node::sanitized(x.vehicle_id) == vehicle) newest = x;
+      if (batch.size() < kBatch) break;
+    }
+    const auto now = std::chrono::steady_clock::now();
+    if (newest || now >= give_up) return newest;
+    reader.wait_for_data(std::chrono::duration_cast<std::chrono::milliseconds>(give_up - now));
+  }
+}
+
+constexpr std::chrono::milliseconds kLiveWait{2000};
+
 }  // namespace
 
 int status_command(const node::CommonOptions& o, bool json) {
@@ -47,11 +70,9 @@ int status_command(const node::CommonOptions& o, bool json) {
   auto plant_status_topic = dds::make_topic<dive_PlantStatus>(s.participant, s.qos);
   dds::Reader<dive_PlantStatus> plant_status_reader(s.participant, plant_status_topic,
                                                     dds::profile_for<dive_PlantStatus>(s.qos));
-  const auto wait = std::chrono::seconds(2);
-  s.state_reader.wait_for_data(wait);
-  status_reader.wait_for_data(wait);
-  const auto state = s.state_reader.take_latest();
-  const auto ap = status_reader.take_latest();
+  // Both topics carry every vehicle of the domain: the newest sample of this one, waiting for it.
+  const auto state = newest_of_vehicle(s.state_reader, o.vehicle_id, kLiveWait);
+  const auto ap = newest_of_vehicle(status_reader, o.vehicle_id, kLiveWait);
   const auto now = dds::wall_clock_ns();
   nlohmann::json j{{"plant", state ? nlohmann::json{{"age_s", (now - state->stamp_ns) * 1e-9}, {"state", state_json(*state)}}
                                    : nlohmann::json(nullptr)}};

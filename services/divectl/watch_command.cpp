@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "commands.hpp"
 #include "dds/shutdown.hpp"
@@ -17,6 +18,7 @@ namespace dive::divectl {
 
 using Clock = std::chrono::steady_clock;
 using model::kDegPerRad;
+constexpr std::size_t kTakeBatch = 256;
 
 int watch_command(const node::CommonOptions& o, const WatchArgs& a) {
   Session s(o);
@@ -48,7 +50,13 @@ int watch_command(const node::CommonOptions& o, const WatchArgs& a) {
     }
     for (const auto& p : plant_status_reader.take())
       if (node::sanitized(p.vehicle_id) == o.vehicle_id) source = node::sanitized(p.command_source);
-    auto latest = s.state_reader.take_latest();
+    // The topic carries every vehicle of the domain: the newest state of this one.
+    std::optional<dive_VehicleState> latest;
+    for (auto batch = s.state_reader.take(kTakeBatch); !batch.empty(); batch = s.state_reader.take(kTakeBatch)) {
+      for (const auto& st : batch)
+        if (node::sanitized(st.vehicle_id) == o.vehicle_id) latest = st;
+      if (batch.size() < kTakeBatch) break;
+    }
     if (!latest || Clock::now() < next) continue;
     next = Clock::now() + period;
     const auto& st = *latest;

@@ -223,7 +223,8 @@ class Stack:
         modes.max_auto_recoveries faults (or on every fault with modes.require_operator_ack) until an
         operator resume: send `divectl resume`, as the operator would, only then. Returns (ok, note)."""
         note = ""
-        n = trace.backup_entries(self.watch_samples(), self.last_resume_ns)
+        n = max(trace.backup_entries(self.watch_samples(), self.last_resume_ns),
+                self.logged_fault_entries(self.last_resume_ns))
         max_rec = MODES.get("max_auto_recoveries")
         if MODES.get("require_operator_ack") or (max_rec is not None and n > max_rec):
             note = (" (modes.require_operator_ack: operator divectl resume)" if MODES.get("require_operator_ack")
@@ -233,6 +234,20 @@ class Stack:
                 subprocess.run(["docker", "exec", self.cli, "divectl", "resume"], stdout=f, stderr=subprocess.STDOUT)
             self.last_resume_ns = now_ns()
         return self.wait_mode("NOMINAL", after_ns, timeout_s), note
+
+    # Reasons of a logged BACKUP/SAFE entry that are not an autopilot fault (start-up, operator, plant restart).
+    NOT_FAULTS = ("(NONE)", "(OPERATOR_RESUME)", "(TIME_RESET)", "(RECOVERED)")
+
+    def logged_fault_entries(self, since_ns):
+        """BACKUP/SAFE entries the watchdog logged since since_ns (it logs every transition once). The sampled
+        watch can miss a NOMINAL of a few ms between two faults (a CI run: NOMINAL for 12 ms under packet
+        loss, so 2 entries counted where the watchdog's latch counted 3 and held BACKUP). 0 when unreadable."""
+        r = run(["docker", "logs", "--since", f"{since_ns / 1e9:.3f}", self.ids.get("watchdog", "")])
+        if r.returncode != 0:
+            return 0
+        return sum(1 for line in (r.stdout + r.stderr).splitlines()
+                   if ("] mode BACKUP (" in line or "] mode SAFE (" in line)
+                   and not any(reason in line for reason in self.NOT_FAULTS))
 
     def require_nominal(self):
         """The phase starts from NOMINAL (30 s grace, an operator resume if latched)."""

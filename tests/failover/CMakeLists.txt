@@ -48,3 +48,13 @@ if(TARGET dive-watchdog)
   set_tests_properties(failover_calm_matrix PROPERTIES TIMEOUT 600 LABELS failover RUN_SERIAL TRUE
                       FIXTURES_REQUIRED keystore ENVIRONMENT "${DIVE_TEST_SECURITY_ENV}")
 endif()
+
+# One watchdog for three vehicles (issue 12): a killed autopilot takes its vehicle alone to BACKUP.
+# Label `fleet` (not failover): realtime x1, about 40 s.
+if(TARGET dive-watchdog)
+  add_test(NAME fleet_watchdog_isolation
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/fleet_watchdog_test.py one_watchdog_three_vehicles
+                   --bin-dir ${PROJECT_BINARY_DIR}/services --config ${PROJECT_SOURCE_DIR}/config)
+  set_tests_properties(fleet_watchdog_isolation PROPERTIES TIMEOUT 300 LABELS fleet RUN_SERIAL TRUE
+                      FIXTURES_REQUIRED keystore ENVIRONMENT "${DIVE_TEST_SECURITY_ENV}")
+endif()

@@ -11,7 +11,7 @@ if(TARGET dive-record AND DEBIAN_PYTHON3)
              COMMAND ${DEBIAN_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/dive-soak run ${PROJECT_SOURCE_DIR}/config/profiles/${profile}.yaml
                      --mode lockstep --duration-s 3600 --out ${CMAKE_CURRENT_BINARY_DIR}/runs
                      --bin-dir ${PROJECT_BINARY_DIR}/services --config ${PROJECT_SOURCE_DIR}/config)
-    set_tests_properties(soak_${profile} PROPERTIES TIMEOUT 900 LABELS soak RUN_SERIAL TRUE
+    set_tests_properties(soak_${profile} PROPERTIES TIMEOUT 900 LABELS soak
                       FIXTURES_REQUIRED keystore ENVIRONMENT "${DIVE_TEST_SECURITY_ENV}")
   endforeach()
 endif()

@@ -24,6 +24,7 @@ dive_add_gtest(core_unit_test
   disturbance_test.cpp
   l1_autopilot_test.cpp
   supervisor_test.cpp
+  handback_gap_test.cpp
   backup_controller_test.cpp
   environment_test.cpp
   measurement_filter_test.cpp
@@ -31,13 +32,28 @@ dive_add_gtest(core_unit_test
   awake_clock_test.cpp
   depth_autopilot_test.cpp
   world_test.cpp
+  kalman_filter_test.cpp
+  vehicle_estimator_test.cpp
+  state_estimator_test.cpp
   LINK dive_core)
 
 # The plant's command protocol (node/plant_protocol.hpp): header-only and pure, no DDS to link.
 dive_add_gtest(plant_protocol_test plant_protocol_test.cpp)
 target_include_directories(plant_protocol_test PRIVATE ${PROJECT_SOURCE_DIR}/common)
 
+# Plant transport delays (issue 13): the delay line, the World's shifts and the plant.yaml keys.
+dive_add_gtest(transport_delay_test transport_delay_test.cpp LINK dive_config
+               DEFINITIONS DIVE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+
+# dive-sim robustness's bisection (sim/bisect.hpp): header-only and pure, no library to link.
+dive_add_gtest(bisect_test bisect_test.cpp)
+target_include_directories(bisect_test PRIVATE ${PROJECT_SOURCE_DIR}/common)
+
 dive_add_gtest(config_test config_test.cpp LINK dive_config DEFINITIONS DIVE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+# Issue 13: autopilot.yaml estimator keys, and the sensor-noise profile flown in-process with its estimator.
+dive_add_gtest(estimator_config_test estimator_config_test.cpp LINK dive_config
+               DEFINITIONS DIVE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config" DIVE_PROFILE_DIR="${PROJECT_SOURCE_DIR}/config/profiles"
+               PROPERTIES TIMEOUT 300)
 
 # Closed loop against the paper's tables (the numbers are the paper's, not ours).
 dive_add_gtest(paper_tables_test paper_tables_test.cpp LINK dive_core PROPERTIES TIMEOUT 600)
@@ -52,6 +68,20 @@ add_test(NAME dive_sim_rejects_unreadable_config COMMAND ${CMAKE_COMMAND} -DEXE=
 add_test(NAME dive_sim_json_keys COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:dive-sim>
          "-DARGS=run;--depth-ft;10;--duration-s;200;--json" -DEXPECT_RC=0
          "-DEXPECT_OUTPUT=settling_time_s.*max_bow_deg|max_bow_deg" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+
+# Issue 13: the batch supervised loop (plant + L1 autopilot + the watchdog lane's logic, no DDS) on the
+# shipped config, and dive-sim campaign's command line.
+dive_add_gtest(supervised_loop_test supervised_loop_test.cpp LINK dive_config
+               DEFINITIONS DIVE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config" PROPERTIES LABELS unit TIMEOUT 300)
+foreach(bad "--scales=1,x" "--scales=-1" "--seeds=0" "--duration-s=0")
+  add_test(NAME dive_sim_campaign_rejects_${bad} COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:dive-sim>
+           "-DARGS=campaign;${bad}" -DEXPECT_RC=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+  set_tests_properties(dive_sim_campaign_rejects_${bad} PROPERTIES LABELS unit)
+endforeach()
+add_test(NAME dive_sim_campaign_rejects_fault_profile COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:dive-sim>
+         "-DARGS=campaign;--profile;${PROJECT_SOURCE_DIR}/config/profiles/faults.yaml" -DEXPECT_RC=2
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+set_tests_properties(dive_sim_campaign_rejects_fault_profile PROPERTIES LABELS unit)
 
 # Heartbeat for container healthchecks (node/heartbeat.hpp): pure parts and the atomic file.
 if(TARGET dive_node)
@@ -71,6 +101,14 @@ if(TARGET dive_node)
   dive_add_gtest(cli_options_test cli_options_test.cpp LINK dive_node
                  DEFINITIONS DIVE_TEST_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
                              DIVE_TEST_PROJECT_VERSION="${PROJECT_VERSION}")
+
+  # Issue 12: real-time mode's pure parts, the services.yaml 'realtime' section, thread-only scheduling.
+  dive_add_gtest(realtime_test realtime_test.cpp LINK dive_node DEFINITIONS DIVE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+endif()
+
+# Issue 12: divectl watch --fleet's lost-sample and mode accounting (services/divectl/fleet_tally.hpp).
+if(TARGET divectl_fleet_tally)
+  dive_add_gtest(fleet_tally_test fleet_tally_test.cpp LINK divectl_fleet_tally)
 endif()
 
 # Issue 11: a bad value in any config file, qos.yaml included, or a check across files that fails, stops
@@ -81,7 +119,8 @@ if(TARGET dive-plant AND TARGET dive-autopilot AND TARGET dive-watchdog AND TARG
       "strength|strength: 10|strength: -3|qos.yaml: profiles.command_backup.strength: -3 is out of range .allowed: an integer in .0, 2147483647.."
       "typo|deadline_s: 0.25|deadlin_s: 0.25|qos.yaml: profiles.state.deadlin_s: unknown key .allowed: [a-z_, ]*deadline_s")
   set(bad_plant_cases  # plant.yaml is SI: an old imperial key names its successor
-      "imperial_length|  length_m: 87.17280000000001|  length_ft: 286.0|plant.yaml: plant.length_ft: this key was removed: config files are in SI: use length_m")
+      "imperial_length|  length_m: 87.17280000000001|  length_ft: 286.0|plant.yaml: plant.length_ft: this key was removed: config files are in SI: use length_m"
+      "negative_delay|  actuator_delay_s: 0.0 |  actuator_delay_s: -0.5 |plant.yaml: plant.actuator_delay_s: -0.5 s is out of range")
   set(cross_cases  # checks across files: only the programs that load every file run them
       "override_strength|strength: 30|strength: 15|qos.yaml: profiles.command_override.strength: 15 cannot take the planes from a live autopilot .allowed: > profiles.command.strength .20.."
       "status_deadline|status_deadline_s: 0.25|status_deadline_s: 0.1|watchdog.yaml: detectors.status_deadline_s: 0.1 s is shorter than the autopilot_status topic's QoS deadline")
@@ -118,3 +157,16 @@ if(TARGET dive-plant AND TARGET dive-autopilot AND TARGET dive-watchdog AND TARG
     endforeach()
   endforeach()
 endif()
+
+# Issue 12: a bad services.yaml 'realtime' value stops each service that reads it, --realtime or not.
+foreach(program dive-plant dive-autopilot dive-watchdog)
+  if(TARGET ${program})
+    add_test(NAME config_bad_realtime_priority_exits_2_${program}
+             COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:${program}> -DARGS= -DCONFIG_SRC=${PROJECT_SOURCE_DIR}/config
+                     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/bad_config_realtime_${program} -DFILE=services.yaml
+                     "-DFIND=    priority: 70" "-DREPLACE=    priority: 0"
+                     "-DEXPECT_MESSAGE=services.yaml: realtime.autopilot.priority: "
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_bad_config.cmake)
+    set_tests_properties(config_bad_realtime_priority_exits_2_${program} PROPERTIES LABELS unit TIMEOUT 90)
+  endif()
+endforeach()

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "node/cli_options.hpp"
+#include "node/fleet.hpp"
 #include "node/install_paths.hpp"
 #include "node/version.hpp"
 
@@ -104,6 +105,52 @@ TEST(CommonOptions, GlobalOptionAfterTheSubcommandEqualsBefore) {
   EXPECT_EQ(after.o.vehicle_id, "sub7");
 }
 
+TEST(CommonOptions, VehicleAloneIsAFleetOfOne) {
+  ::unsetenv("DIVE_VEHICLES");
+  const auto p = parse({"--vehicle", "sub7"});
+  ASSERT_EQ(p.rc, 0);
+  EXPECT_EQ(p.o.vehicle_ids, (std::vector<std::string>{"sub7"}));
+  EXPECT_EQ(parse({}).o.vehicle_ids, (std::vector<std::string>{"sub1"}));
+}
+
+TEST(CommonOptions, VehiclesReplacesVehicleAndWorksAfterTheSubcommand) {
+  ::unsetenv("DIVE_VEHICLES");
+  const auto p = parse({"sub", "1", "--vehicle", "x", "--vehicles", "v08..v11,z"});
+  ASSERT_EQ(p.rc, 0);
+  EXPECT_EQ(p.o.vehicle_ids, (std::vector<std::string>{"v08", "v09", "v10", "v11", "z"}));
+  EXPECT_EQ(p.o.vehicle_id, "x");  // the one a client addresses: --vehicle, given
+  EXPECT_EQ(parse({"--vehicles", "v08..v11"}).o.vehicle_id, "v08");  // else the list's first
+  ::setenv("DIVE_VEHICLES", "", 1);  // compose passes an empty one when no fleet is asked for
+  EXPECT_EQ(parse({"--vehicle", "sub7"}).o.vehicle_ids, (std::vector<std::string>{"sub7"}));
+  ::setenv("DIVE_VEHICLES", "a1..a3", 1);
+  EXPECT_EQ(parse({}).o.vehicle_ids, (std::vector<std::string>{"a1", "a2", "a3"}));
+  ::unsetenv("DIVE_VEHICLES");
+}
+
+TEST(CommonOptions, BadVehicleListIsAUsageError) {
+  for (const char* bad : {"sub1,,sub2", "sub5..sub1", "a1..b3", "sub1,sub1", "sub1..sub100000", ""})
+    EXPECT_NE(parse({"--vehicles", bad}).rc, 0) << bad;
+  EXPECT_NE(parse({"--vehicle", "has space"}).rc, 0);
+  EXPECT_NE(parse({"--vehicle", std::string(33, 'x')}).rc, 0);
+}
+
+TEST(VehicleList, RangesKeepTheFirstEndsPaddingAndListsKeepOrder) {
+  EXPECT_EQ(parse_vehicle_list("sub1..sub3"), (std::vector<std::string>{"sub1", "sub2", "sub3"}));
+  EXPECT_EQ(parse_vehicle_list("v098..v101"), (std::vector<std::string>{"v098", "v099", "v100", "v101"}));
+  EXPECT_EQ(parse_vehicle_list(" b , a "), (std::vector<std::string>{"b", "a"}));
+  EXPECT_EQ(parse_vehicle_list("sub1..sub50").size(), 50u);
+  EXPECT_EQ(parse_vehicle_list("x7..x7"), (std::vector<std::string>{"x7"}));
+}
+
+TEST(VehicleList, RefusesWhatCannotBeAnInstanceKey) {
+  EXPECT_THROW((void)parse_vehicle_list(std::string(33, 'a')), std::invalid_argument);  // IDL string<32>
+  EXPECT_NO_THROW((void)parse_vehicle_list(std::string(32, 'a')));
+  EXPECT_THROW((void)parse_vehicle_list("a..b"), std::invalid_argument);  // no numbers
+  EXPECT_THROW((void)parse_vehicle_list("s1..s501"), std::invalid_argument);  // over kMaxVehiclesPerProcess
+  EXPECT_NO_THROW((void)parse_vehicle_list("s1..s500"));
+  EXPECT_THROW((void)parse_vehicle_list("s1..s3,s2"), std::invalid_argument);  // duplicate
+}
+
 TEST(CommonOptions, UnknownOptionAfterTheSubcommandIsStillAnError) {
   EXPECT_NE(parse({"sub", "10", "--bogus"}).rc, 0);
 }
@@ -125,7 +172,8 @@ TEST(CommonOptions, HelpListsTheEnvironment) {
   add_common_options(app, o);
   const std::string help = app.help();
   for (const char* env : {"DIVE_DOMAIN", "DIVE_VEHICLE_ID", "DIVE_CONFIG", "DIVE_LOG_LEVEL", "DIVE_HEARTBEAT_FILE",
-                          "DIVE_KEYSTORE", "DIVE_ENCLAVE", "DIVE_INSECURE", "CYCLONEDDS_URI", "DIVE_DDS_INTERFACE"})
+                          "DIVE_KEYSTORE", "DIVE_ENCLAVE", "DIVE_INSECURE", "CYCLONEDDS_URI", "DIVE_DDS_INTERFACE",
+                          "DIVE_VEHICLES", "DIVE_REALTIME"})
     EXPECT_NE(help.find(env), std::string::npos) << env << " missing from:\n" << help;
   EXPECT_NE(help.find("--version"), std::string::npos);
 }

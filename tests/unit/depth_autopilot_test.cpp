@@ -151,3 +151,75 @@ TEST(DepthAutopilot, ControllerStateFromThePlantState) {
   EXPECT_NEAR(x(2), std::cos(0.1) - 8.43 * std::sin(0.1), 1e-12);
   EXPECT_NEAR(x(3), 0.02 * 180.0 / M_PI, 1e-12);
 }
+
+// Issue 13, estimator kind none: the law sees the measurement, bit for bit what it saw before the
+// estimator choice existed (then: the measurement low-pass at its default time constants of 0).
+TEST(DepthAutopilot, NoEstimatorIsTheOldZeroTimeConstantLowPassBitForBit) {
+  dive::sim::SimConfig none_cfg, old_cfg;
+  old_cfg.estimator.kind = dive::control::EstimatorKind::LowPass;  // taus 0: the old default path
+  auto none = make_autopilot(none_cfg), old = make_autopilot(old_cfg);
+  none.set_target(10.0, 0.0);
+  old.set_target(10.0, 0.0);
+  PlantState s = at_depth(0.0);
+  for (int k = 0; k < 3000; ++k) {
+    s.depth_ft = 0.3 * std::sin(0.7 * k);  // noise-like, so any filtering would show
+    s.pitch_rad = 0.001 * std::cos(1.3 * k);
+    const double t = (k == 1500 ? k - 1 : k) * kStepS;  // one repeated sample
+    const auto a = none.update({s, t, PlaneAngles{}});
+    const auto b = old.update({s, t, PlaneAngles{}});
+    ASSERT_EQ(a.command_deg, b.command_deg) << k;
+  }
+}
+
+namespace {
+dive::sim::SimConfig kalman_config() {
+  dive::sim::SimConfig cfg;
+  auto& k = cfg.estimator.kalman;
+  cfg.estimator.kind = dive::control::EstimatorKind::Kalman;
+  k.depth_noise_std_ft = 0.16;
+  k.pitch_noise_std_rad = 1e-3;
+  k.heave_noise_std_ftps = 0.03;
+  k.pitch_rate_noise_std_radps = 3e-4;
+  k.heave_accel_density = 1e-4;
+  k.pitch_accel_density = 1e-8;
+  return cfg;
+}
+const dive::control::VehicleEstimator::Filter& kalman_of(const DepthAutopilot& ap) {
+  return ap.estimator().kalman()->filter();
+}
+}  // namespace
+
+// A lockstep republish is the same measurement again: the Kalman filter takes it once.
+TEST(DepthAutopilot, RepeatIsNotFedToTheKalmanFilterTwice) {
+  auto ap = make_autopilot(kalman_config());
+  for (int k = 0; k <= 100; ++k) ap.update({at_depth(20.0), k * kStepS, PlaneAngles{}});
+  const auto state = kalman_of(ap).state();
+  const auto covariance = kalman_of(ap).covariance();
+  EXPECT_EQ(ap.update({at_depth(25.0), 100 * kStepS, PlaneAngles{}}).tick.verdict, V::Repeat);
+  EXPECT_EQ(kalman_of(ap).state(), state);
+  EXPECT_EQ(kalman_of(ap).covariance(), covariance);
+}
+
+// The filter predicts with the planes the vehicle reports as applied (whoever commanded them): at rest
+// with 10 deg of stern applied the estimate pitches the way B0 says, with none applied it stays level.
+TEST(DepthAutopilot, KalmanPredictsWithTheAppliedPlanes) {
+  auto with_planes = make_autopilot(kalman_config()), without = make_autopilot(kalman_config());
+  const PlaneAngles stern{0.0, 10.0 * kRadPerDeg};
+  const dive::model::DivePlaneModel plant{dive::model::PlantParams{}};
+  const double q_accel = plant.input_matrix_rad()(1, 1) * stern.stern_rad;  // Q' of the stern, rad/s^2
+  for (int k = 0; k <= 50; ++k) {
+    with_planes.update({at_depth(20.0), k * kStepS, stern});
+    without.update({at_depth(20.0), k * kStepS, PlaneAngles{}});
+  }
+  // The measurements say rest; the model says the stern pitches the boat: the estimate leans its way.
+  EXPECT_GT(kalman_of(with_planes).state()(2) * q_accel, 0.0);
+  EXPECT_NEAR(kalman_of(without).state()(2), 0.0, 1e-12);
+}
+
+// A gap (longer than max_dt_s) restarts the filter at the measurement.
+TEST(DepthAutopilot, GapRestartsTheKalmanFilterAtTheMeasurement) {
+  auto ap = make_autopilot(kalman_config());
+  for (int k = 0; k <= 100; ++k) ap.update({at_depth(20.0), k * kStepS, PlaneAngles{}});
+  EXPECT_EQ(ap.update({at_depth(23.0), 100 * kStepS + 5.0, PlaneAngles{}}).tick.verdict, V::Gap);
+  EXPECT_EQ(kalman_of(ap).state()(3), 23.0);
+}

@@ -1,0 +1,60 @@
+// AutopilotLane: one vehicle of dive-autopilot, i.e. what the single-vehicle node held before issue 12:
+// its control::DepthAutopilot (the law), its mission and reject counters, its sequence numbers and the
+// command/status samples it answers with (reused, never reallocated). No DDS calls and no clocks: the
+// node (autopilot_node.hpp) dispatches samples to it by vehicle_id, passes the wall time in and writes
+// command()/status() after on_state() returned true.
+// - DepthReference: validated (wire, the reference gate in reference_gate.hpp); an accepted one becomes
+//   the mission (DepthAutopilot::set_target). The watchdog's re-send counts only without a mission.
+// - SupervisorEvent: outside NOMINAL the law tracks the backup's applied planes (bumpless hand-back).
+// - VehicleState: validated, converted by the one wire adapter (node/wire.hpp) and answered with a
+//   HydroplaneCommand carrying the state's step (lockstep) and an AutopilotStatus.
+// Log lines name the vehicle ("[sub7] ...") when the process serves more than one.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "control/depth_autopilot.hpp"
+#include "dds/dive_topics.hpp"
+#include "node/service_config.hpp"
+#include "node/wire.hpp"
+
+namespace dive::autopilot {
+
+class AutopilotLane {
+ public:
+  AutopilotLane(const std::string& vehicle_id, const std::string& source_id, control::DepthAutopilot law,
+                const node::AutopilotServiceParams& svc, node::WireLimits wire_limits, bool name_in_logs);
+
+  [[nodiscard]] const std::string& vehicle_id() const noexcept { return vehicle_id_; }
+  void on_reference(const dive_DepthReference& r, std::int64_t now_ns);
+  void on_mode(const dive_SupervisorEvent& e);
+  // True when the state was answered: command() and status() then hold the answer, stamped now_ns.
+  bool on_state(const dive_VehicleState& s, std::int64_t now_ns);
+  [[nodiscard]] const dive_HydroplaneCommand& command() const noexcept { return cmd_; }
+  [[nodiscard]] const dive_AutopilotStatus& status() const noexcept { return st_; }
+
+  [[nodiscard]] std::uint32_t rejected() const noexcept { return rejected_; }
+  [[nodiscard]] std::uint64_t invalid_samples() const noexcept { return invalid_samples_; }
+  // "[sub7] " when the process serves several vehicles, "" alone: the prefix of this lane's log lines.
+  [[nodiscard]] const std::string& log_prefix() const noexcept { return log_prefix_; }
+
+ private:
+  void count_invalid(const char* topic, const std::string& why);
+  void fill_status(const dive_VehicleState& s);
+
+  std::string vehicle_id_, log_prefix_;
+  node::AutopilotServiceParams svc_;
+  control::DepthAutopilot autopilot_;
+  node::WireLimits wire_limits_;
+
+  bool has_mission_ = false;  // a request accepted since start (the target before it is "hold depth")
+  std::uint32_t rejected_ = 0;
+  std::uint64_t last_request_id_ = 0, rejected_request_id_ = 0;
+  std::string last_reject_;
+  std::uint64_t command_seq_ = 0, status_seq_ = 0, invalid_samples_ = 0;
+  dive_HydroplaneCommand cmd_{};
+  dive_AutopilotStatus st_{};
+};
+
+}  // namespace dive::autopilot

@@ -1,0 +1,165 @@
+#include "plant_lane.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <cstring>
+#include <string_view>
+
+#include "dds/strings.hpp"
+#include "model/units.hpp"
+#include "node/wire.hpp"
+
+namespace dive::plant {
+
+using model::kRadPerDeg;
+
+// One vehicle flies exactly the sea of a single-vehicle plant; its neighbours do not.
+static_assert(lane_seed(1, 0) == 1 && lane_seed(1, 1) != lane_seed(2, 0) && lane_seed(1, 2) != lane_seed(1, 1));
+
+model::WorldParams lane_world(model::WorldParams fleet_world, std::size_t lane_index) {
+  fleet_world.disturbance.seed = lane_seed(fleet_world.disturbance.seed, lane_index);
+  fleet_world.sensor.seed = lane_seed(fleet_world.sensor.seed, lane_index);
+  return fleet_world;
+}
+
+PlantLane::PlantLane(std::string vehicle_id, std::string log_prefix, const model::WorldParams& world,
+                     const node::PlantServiceParams& svc, double speed_ftps)
+    : vehicle_id_(std::move(vehicle_id)),
+      log_prefix_(std::move(log_prefix)),
+      dt_s_(1.0 / svc.rate_hz),
+      speed_ftps_(speed_ftps),
+      world_(world),
+      safe_{svc.safe_bow_deg * kRadPerDeg, svc.safe_stern_deg * kRadPerDeg},
+      command_(safe_),
+      timeout_(svc.command_timeout_s),
+      status_period_(std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(svc.status_period_s))) {
+  dds::set_string(out_.vehicle_id, vehicle_id_);
+  dds::set_string(status_.vehicle_id, vehicle_id_);
+  status_.lockstep = svc.mode == "lockstep";
+  status_.rate_hz = svc.rate_hz;
+  status_.time_multiplier = status_.lockstep ? 1.0 : svc.time_multiplier;
+}
+
+const dive_VehicleState* PlantLane::measured_state(std::int64_t stamp_ns, Clock::time_point now) {
+  const auto measured = world_.measure();
+  if (!measured) return nullptr;
+  node::fill_vehicle_state(out_, *measured, world_.applied(), speed_ftps_);
+  out_.step = world_.steps();
+  out_.sim_time_s = sim_time_s();
+  lockstep_gate_.published(out_.step);
+  return &resent_state(stamp_ns, now);
+}
+
+const dive_VehicleState& PlantLane::resent_state(std::int64_t stamp_ns, Clock::time_point now) {
+  out_.seq = ++seq_;
+  out_.stamp_ns = stamp_ns;
+  last_sent_ = now;
+  return out_;
+}
+
+// A reader that stops acknowledging (a SIGSTOPped or half-dead peer) can make a reliable write time
+// out; the vehicle keeps running and the missed sample shows as a sequence gap downstream. Any other
+// write error is counted the same way: a plant that stops is worse than a gap.
+bool PlantLane::state_written(const dds::WriteStatus& written, const std::string& topic_name) {
+  if (written) {
+    ++states_published_;
+    return true;
+  }
+  if (written.timed_out()) {
+    if (++write_timeouts_ == 1 || write_timeouts_ % 100 == 0)
+      spdlog::warn("{}state write timed out at step {} (a reader is not acknowledging), {} so far", log_prefix_,
+                   world_.steps(), write_timeouts_);
+  } else if (++write_errors_ == 1 || write_errors_ % 100 == 0) {
+    spdlog::error("{}{} at step {}, {} write errors so far", log_prefix_, written.message(topic_name),
+                  world_.steps(), write_errors_);
+  }
+  return false;
+}
+
+void PlantLane::command_foreign(const dive_HydroplaneCommand& c, std::uint64_t writer_handle,
+                                const std::optional<std::int32_t>& strength, bool first_sample,
+                                std::uint64_t refused_writers) {
+  ++foreign_;
+  status_.commands_foreign = foreign_;
+  status_.foreign_command_writers = refused_writers;
+  if (first_sample || foreign_ % 1000 == 0)
+    spdlog::warn("{}refused command from writer {:#x} with ownership strength {} (not a configured one; "
+                 "claims source '{}'), {} refused so far",
+                 log_prefix_, writer_handle, strength ? std::to_string(*strength) : "unknown",
+                 node::sanitized(c.source_id), foreign_);
+}
+
+void PlantLane::command_nonfinite(const dive_HydroplaneCommand& c) {
+  ++rejected_;
+  spdlog::warn("{}rejected non-finite command from '{}' (seq {}), {} so far", log_prefix_,
+               node::sanitized(c.source_id), c.seq, rejected_);
+}
+
+void PlantLane::command_invalid(const dive_HydroplaneCommand& c, const std::string& why) {
+  ++rejected_;
+  if (rejected_ == 1 || rejected_ % 100 == 0)
+    spdlog::warn("{}rejected command (seq {}): {}, {} so far", log_prefix_, c.seq, why, rejected_);
+}
+
+bool PlantLane::apply_command(const dive_HydroplaneCommand& c, double monotonic_s, std::int64_t stamp_ns) {
+  command_ = {c.bow_rad, c.stern_rad};
+  ++applied_;
+  bool changed = false;
+  // Compared in place: no string is built for the steady state (the same source every step).
+  const std::string_view src(c.source_id, strnlen(c.source_id, sizeof c.source_id));
+  if (src != source_.source()) {
+    if (const auto change = source_.observe(std::string(src))) {
+      spdlog::info("{}command source '{}' -> '{}' at step {} (wall {} ns)", log_prefix_, change->previous,
+                   change->current, world_.steps(), stamp_ns);
+      dds::set_string_truncated(status_.previous_command_source, change->previous);
+      dds::set_string_truncated(status_.command_source, change->current);
+      status_.command_source_changes = source_.changes();
+      status_.source_changed_ns = stamp_ns;
+      status_.source_changed_step = world_.steps();
+      changed = true;
+    }
+  }
+  if (timeout_.on_command(monotonic_s)) spdlog::info("{}commands from '{}' resumed", log_prefix_, src);
+  lockstep_gate_.on_command(c.step);
+  return changed;
+}
+
+void PlantLane::apply_timeout(double monotonic_s) {
+  if (timeout_.check(monotonic_s))
+    spdlog::warn("{}no valid command for {:.3f} s: planes to safe angles", log_prefix_, timeout_.age_s(monotonic_s));
+  if (timeout_.timed_out()) command_ = safe_;
+}
+
+const dive_PlantStatus& PlantLane::status(std::int64_t stamp_ns, std::uint64_t overruns, Clock::time_point now) {
+  status_.seq = ++status_seq_;
+  status_.stamp_ns = stamp_ns;
+  status_.step = world_.steps();
+  status_.sim_time_s = sim_time_s();
+  status_.overruns = overruns;
+  status_.commands_applied = applied_;
+  status_.commands_rejected = rejected_;
+  status_.command_timeouts = timeout_.timeouts();
+  status_.command_timed_out = timeout_.timed_out();
+  status_.state_write_timeouts = write_timeouts_;
+  status_.state_write_errors = write_errors_;
+  status_.states_published = states_published_;
+  status_.sensor_dropped = world_.sensor_dropped();
+  next_status_ = now + status_period_;
+  return status_;
+}
+
+void PlantLane::status_written(const dds::WriteStatus& written, const std::string& topic_name) {
+  if (!written && (++status_write_failures_ == 1 || status_write_failures_ % 100 == 0))
+    spdlog::warn("{}{}: {} plant status writes failed so far", log_prefix_, written.message(topic_name),
+                 status_write_failures_);
+}
+
+void PlantLane::log_summary(std::uint64_t overruns, std::uint64_t refused_writers) const {
+  spdlog::info("{}dive-plant: stopped after {} steps ({:.1f} s simulated), {} overruns, {} rejected commands, "
+               "{} command timeouts, {} state write timeouts, {} state write errors, {} samples dropped by the sensor "
+               "model, {} commands applied, {} command source changes, {} commands refused from {} foreign writers",
+               log_prefix_, world_.steps(), sim_time_s(), overruns, rejected_, timeout_.timeouts(), write_timeouts_,
+               write_errors_, world_.sensor_dropped(), applied_, source_.changes(), foreign_, refused_writers);
+}
+
+}  // namespace dive::plant
