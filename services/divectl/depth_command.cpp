@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <deque>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -44,7 +45,23 @@ int depth_command(const node::CommonOptions& o, const DepthArgs& a) {
   auto status_topic = dds::make_topic<dive_AutopilotStatus>(s.participant, s.qos);
   dds::Reader<dive_AutopilotStatus> status_reader(s.participant, status_topic,
                                                  dds::profile_for<dive_AutopilotStatus>(s.qos));
-  (void)s.state_reader.take_latest();  // only states after the request count (all of them, any vehicle)
+  // The manoeuvre starts at the state the autopilot first answered with this request (its status's
+  // step), which a lockstep plant may publish many steps before the acknowledgement reaches us: the
+  // states are kept from before the request, in a reader as deep as the plant's writer history (what
+  // the plant itself keeps for a lagging reader), and the metrics start at that step, not at the first
+  // state read after the acknowledgement (which shortened Ts by the acknowledgement's latency).
+  auto deep_profile = dds::profile_for<dive_VehicleState>(s.qos);
+  deep_profile.history_depth = std::max(deep_profile.history_depth, deep_profile.writer_history_depth);
+  const dds::Reader<dive_VehicleState> state_reader(s.participant, s.state_topic, deep_profile);
+  std::deque<dive_VehicleState> since_request;  // this vehicle's states, oldest first
+  const auto keep_states = [&] {
+    for (auto batch = state_reader.take(256); !batch.empty(); batch = state_reader.take(256))
+      for (const auto& st : batch) {
+        if (node::sanitized(st.vehicle_id) != o.vehicle_id) continue;
+        since_request.push_back(st);
+        if (since_request.size() > static_cast<std::size_t>(deep_profile.history_depth)) since_request.pop_front();
+      }
+  };
   dive_DepthReference ref{};
   dds::set_string(ref.vehicle_id, o.vehicle_id);
   ref.stamp_ns = dds::wall_clock_ns();
@@ -54,30 +71,31 @@ int depth_command(const node::CommonOptions& o, const DepthArgs& a) {
   writer.write(ref);
   // Other readers (watchdog, recorder) may match first: only the autopilot's status echoing this
   // request id proves it was received, so the writer (and its transient-local copy) stays until then.
-  bool acknowledged = false;
+  std::optional<std::uint64_t> ack_step;
   const auto ack_deadline = Clock::now() + discovery;
-  while (!acknowledged && Clock::now() < ack_deadline) {
+  while (!ack_step && Clock::now() < ack_deadline) {
     status_reader.wait_for_data(std::chrono::milliseconds(100));
+    keep_states();
     for (const auto& st : status_reader.take(256)) {
       if (node::sanitized(st.vehicle_id) != o.vehicle_id) continue;
-      if (st.reference_request_id == ref.request_id) acknowledged = true;
+      if (st.reference_request_id == ref.request_id && !ack_step) ack_step = st.step;
       if (st.rejected_request_id == ref.request_id) {
         std::cerr << "divectl: the autopilot rejected the request: " << node::sanitized(st.last_reject_reason) << '\n';
         return kUsage;
       }
     }
   }
-  if (!acknowledged) {
+  if (!ack_step) {
     std::cerr << "divectl: the autopilot did not acknowledge the request within " << cfg.cli.discovery_timeout_s << " s\n";
     return kNoAutopilot;
   }
   if (!a.json) std::cout << "requested depth " << target_m << " m (" << target_m * node::kFtPerM << " ft)\n";
   if (!a.wait) return kOk;
-  // Metrics in the paper's units (ft, deg) from the state stream, time from the first state after the request.
+  // Metrics in the paper's units (ft, deg) from the state stream, time from the acknowledged step.
   const double target_ft = target_m * node::kFtPerM;
   sim::MetricsAccumulator metrics(target_ft, cfg.cli.settle_band, 90.0);
   dds::WaitSet ws(s.participant);
-  dds::ReadCondition ready(s.state_reader);
+  dds::ReadCondition ready(state_reader);
   ws.attach(ready);
   dds::ShutdownSignal shutdown(ws);
   std::optional<double> t0;
@@ -85,18 +103,35 @@ int depth_command(const node::CommonOptions& o, const DepthArgs& a) {
   const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(a.timeout_s));
   auto last_print = Clock::now();
   const double band_ft = std::max(cfg.cli.settle_band * std::abs(target_ft), cfg.cli.settle_band_min_m * node::kFtPerM);
+  // A reader that falls further behind than the plant's writer history (a lockstep plant on a loaded
+  // machine steps far faster than real time) loses states: their sequence numbers show the gap, and the
+  // metrics are then bounds (a missed excursion can only make Ts and the maxima larger), said as such.
+  std::optional<std::uint64_t> last_seq;
+  std::uint64_t missed = 0;
+  const auto add_state = [&](const dive_VehicleState& st) {
+    if (t0 && last_seq && st.seq > *last_seq + 1) missed += st.seq - *last_seq - 1;
+    last_seq = st.seq;
+    if (!t0) {
+      if (st.step < *ack_step) return;  // flown before the request took effect
+      if (st.step > *ack_step)
+        std::cerr << "divectl: states " << *ack_step << ".." << st.step - 1
+                  << " were not received: the metrics start late\n";
+      t0 = st.sim_time_s;
+    }
+    if (st.sim_time_s < now_sim) return;  // a republished step
+    now_sim = st.sim_time_s;
+    const double t = st.sim_time_s - *t0, h_ft = st.depth_m * node::kFtPerM;
+    metrics.add(t, h_ft, target_ft, st.pitch_rad * kDegPerRad, st.bow_applied_rad * kDegPerRad,
+                st.stern_applied_rad * kDegPerRad);
+    if (std::abs(h_ft - target_ft) > band_ft) last_outside = t;
+  };
+  for (const auto& st : since_request) add_state(st);
+  since_request.clear();
   while (Clock::now() < deadline && !shutdown.requested()) {
     ws.wait(std::chrono::milliseconds(200));
-    for (const auto& st : s.state_reader.take(256)) {
-      if (node::sanitized(st.vehicle_id) != o.vehicle_id) continue;
-      if (!t0) t0 = st.sim_time_s;
-      if (st.sim_time_s < now_sim) continue;  // a republished step
-      now_sim = st.sim_time_s;
-      const double t = st.sim_time_s - *t0, h_ft = st.depth_m * node::kFtPerM;
-      metrics.add(t, h_ft, target_ft, st.pitch_rad * kDegPerRad, st.bow_applied_rad * kDegPerRad,
-                  st.stern_applied_rad * kDegPerRad);
-      if (std::abs(h_ft - target_ft) > band_ft) last_outside = t;
-    }
+    keep_states();
+    for (const auto& st : since_request) add_state(st);
+    since_request.clear();
     const double t = t0 ? now_sim - *t0 : 0.0;
     if (t0 && t - last_outside >= cfg.cli.settle_hold_s) {
       const auto m = metrics.finish(t, cfg.cli.settle_hold_s);
@@ -104,13 +139,16 @@ int depth_command(const node::CommonOptions& o, const DepthArgs& a) {
         std::cout << nlohmann::json{{"settled", true}, {"settling_time_s", m.settling_time_s},
                                     {"max_bow_deg", m.max_bow_deg}, {"max_stern_deg", m.max_stern_deg},
                                     {"max_pitch_deg", m.max_pitch_deg}, {"final_depth_m", m.final_depth_ft * node::kMPerFt},
-                                    {"target_depth_m", target_m}}.dump()
+                                    {"target_depth_m", target_m}, {"states_missed", missed}}.dump()
                   << '\n';
       } else {
         std::printf("settled at %.2f m after %.1f s (max bow %.3f deg, stern %.3f deg, pitch %.4f deg)\n",
                     m.final_depth_ft * node::kMPerFt, m.settling_time_s, m.max_bow_deg, m.max_stern_deg,
                     m.max_pitch_deg);
       }
+      if (missed > 0)
+        std::cerr << "divectl: " << missed << " states were not received (the reader fell behind the plant): the "
+                  << "settling time and maxima are lower bounds\n";
       return kOk;
     }
     if (!a.json && Clock::now() - last_print > std::chrono::seconds(1)) {

@@ -71,3 +71,13 @@ def test_deviations_against_the_tolerances():
 def test_a_header_without_table3_is_an_error():
     with pytest.raises(LookupError):
         paper.table3_rows("const double t1[][5] = {{1, 2, 3, 4, 5}};")
+
+
+def test_a_result_with_missed_states_is_held_as_lower_bounds():
+    # divectl lost states (states_missed): Ts and the peaks can only be larger than reported, so a low
+    # value passes and a value above the paper's limit still fails.
+    short = {"settling_time_s": 117.4, "max_bow_deg": 9.0, "max_stern_deg": 1.2490, "states_missed": 120}
+    assert all(row[-1] for row in paper.table3_deviations(short))
+    assert not all(row[-1] for row in paper.table3_deviations(dict(short, states_missed=0)))
+    long = dict(short, settling_time_s=120.2985 * 1.01)
+    assert [row[0] for row in paper.table3_deviations(long) if not row[-1]] == ["settling_time_s"]

@@ -34,11 +34,17 @@ def table3(depth_ft=10.0):
 
 def table3_deviations(result, depth_ft=10.0, tolerance=None):
     """[(key, got, paper, relative deviation, limit, within)] of a `divectl depth --wait --json` result
-    against the paper's row; tolerance overrides per key (a loaded realtime run's stern, say)."""
+    against the paper's row; tolerance overrides per key (a loaded realtime run's stern, say).
+
+    A result with states_missed > 0 (divectl's reader fell behind a lockstep plant and lost states) holds
+    lower bounds: a lost state can only hide a later exit from the band or a larger peak. Each value must
+    then not exceed the paper's by more than the limit; how far below it is says nothing."""
     paper, limits = table3(depth_ft), dict(TOLERANCE, **(tolerance or {}))
+    bounds_only = result.get("states_missed", 0) > 0
     out = []
     for key, limit in limits.items():
         got = result.get(key)
         dev = None if got is None else (got - paper[key]) / paper[key]
-        out.append((key, got, paper[key], dev, limit, dev is not None and abs(dev) <= limit))
+        within = dev is not None and (dev <= limit if bounds_only else abs(dev) <= limit)
+        out.append((key, got, paper[key], dev, limit, within))
     return out
