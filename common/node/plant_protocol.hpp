@@ -7,6 +7,8 @@
 //    next valid command. A plant starts timed out: before any command it holds the safe angles.
 //  - CommandSourceTracker: who drives the planes (the source_id of the last applied command) and
 //    every change of it (failover evidence: PlantStatus and the log).
+//  - StepArbiter: sequenced lockstep (docs/determinism.md): the planes of a step are chosen by the
+//    watchdog's answer to that step's state, never by which sample arrived first.
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -84,4 +86,54 @@ class CommandSourceTracker {
   std::uint64_t changes_ = 0;
 };
 
+// Sequenced lockstep: every command writer is matched with shared ownership, so the plant sees the
+// answers of all of them, and picks per step by role (the writer's configured strength), not by arrival:
+// - the watchdog answers every state: on its override writer when it holds the planes (BACKUP, SAFE),
+//   then that answer is the step's command; on its standby writer when it defers (NOMINAL), then the
+//   autopilot's answer to the same step is, once it is in;
+// - the watchdog answers a state only after the autopilot's status for it (or the status deadline), so
+//   its verdict for step k is made from state k and status k, whatever the arrival order.
+// Until decided the step waits. A later answer to the same step from the same role replaces the earlier
+// one (the plant holds a step for the soak runner while the watchdog rewrites its held command).
+template <typename Planes>
+class StepArbiter {
+ public:
+  enum class Role { Autopilot, Standby, Override };
+  struct Offer {
+    Planes planes;
+    std::string source;
+  };
+
+  // The state of `step` was published: answers to other steps no longer count.
+  void published(std::uint64_t step) {
+    step_ = step;
+    autopilot_.reset();
+    standby_ = false;
+    override_.reset();
+  }
+  // An answer to `step` from `role`; false when it answers another step (not counted for this one).
+  bool offer(Role role, std::uint64_t step, const Planes& planes, const std::string& source) {
+    if (step != step_) return false;
+    switch (role) {
+      case Role::Autopilot: autopilot_ = Offer{planes, source}; break;
+      case Role::Standby: standby_ = true; break;
+      case Role::Override: override_ = Offer{planes, source}; break;
+    }
+    return true;
+  }
+  // The step's command once the watchdog's verdict (and, if it defers, the autopilot's answer) is in.
+  [[nodiscard]] const Offer* decided() const {
+    if (override_) return &*override_;
+    if (standby_ && autopilot_) return &*autopilot_;
+    return nullptr;
+  }
+  [[nodiscard]] std::uint64_t step() const { return step_; }
+
+ private:
+  std::uint64_t step_ = 0;
+  std::optional<Offer> autopilot_, override_;
+  bool standby_ = false;
+};
+
 }  // namespace dive::node
+

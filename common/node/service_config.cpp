@@ -55,10 +55,14 @@ void check_command_strengths(const dds::QosProfiles& qos, const std::string& dir
   const auto& backup = profile(qos, "command_backup", file);
   const auto& autopilot = profile(qos, "command", file);
   const auto& override_ = profile(qos, "command_override", file);
+  // Exclusive: the plant follows the strongest live writer. Shared, for all three: sequenced lockstep, where
+  // the plant sees every answer and picks by the writer's strength per step (node::sequenced_lockstep).
   for (const auto& [name, p] : {std::pair{"command_backup", &backup}, {"command", &autopilot}, {"command_override", &override_}})
-    if (p->ownership != dds::Ownership::Exclusive)
-      fail(file, std::string("profiles.") + name + ".ownership", "the command writers arbitrate by strength",
-           "exclusive");
+    if (p->ownership != autopilot.ownership)
+      fail(file, std::string("profiles.") + name + ".ownership",
+           "the command writers arbitrate by strength, all exclusive or (sequenced lockstep) all shared",
+           std::string("as profiles.command.ownership (") +
+               (autopilot.ownership == dds::Ownership::Exclusive ? "exclusive" : "shared") + ")");
   if (!(backup.ownership_strength < autopilot.ownership_strength))
     fail(file, "profiles.command_backup.strength",
          std::to_string(backup.ownership_strength) + " does not leave the planes to the autopilot",

@@ -184,6 +184,11 @@ std::set<std::int32_t> command_writer_strengths(const dds::QosProfiles& profiles
   return out;
 }
 
+bool sequenced_lockstep(const dds::QosProfiles& profiles) {
+  const auto it = profiles.find("command");
+  return it != profiles.end() && it->second.ownership == dds::Ownership::Shared;
+}
+
 CommandWriterGate::CommandWriterGate(dds_entity_t reader, std::set<std::int32_t> allowed)
     : reader_(reader), allowed_(std::move(allowed)) {
   listener_ = dds_create_listener(this);

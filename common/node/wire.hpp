@@ -80,6 +80,10 @@ std::string invalid_reason(const dive_PlantStatus& p);
 // The ownership strengths of the command-topic writer profiles in qos.yaml: "command" and every
 // profile named "command_*" (today 20, 10, 30). The plant obeys only writers offering one of them.
 std::set<std::int32_t> command_writer_strengths(const dds::QosProfiles& profiles);
+// Sequenced lockstep (docs/determinism.md) is configured by matching the command writers in shared
+// ownership: the plant then sees every writer's answer and picks by role. True when the "command"
+// profile is shared; load_service_config checks that every command* profile agrees.
+bool sequenced_lockstep(const dds::QosProfiles& profiles);
 
 // Which command writers the plant obeys: those whose offered ownership strength (read from the
 // matched publication's QoS, cached per publication handle) is one of `allowed`. Anything else --

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   std::optional<double> rate_hz, multiplier, disturbance, initial_depth_m;
   std::optional<std::uint64_t> seed;
   std::uint64_t max_steps = 0;
+  std::vector<double> hold_at_s;
   app.add_option("--mode", mode, "realtime | lockstep (default from services.yaml)")
       ->check(CLI::IsMember({"realtime", "lockstep"}));
   app.add_option("--rate-hz", rate_hz, "Step rate")->check(CLI::Range(1.0, 1000.0));
@@ -23,6 +24,11 @@ int main(int argc, char** argv) {
   app.add_option("--max-steps", max_steps, "Stop once every vehicle made this many steps (0 = run until signalled)");
   app.add_option("--environment", environment_file, "Gust steps and sensor model (YAML, see config/profiles)")
       ->check(CLI::ExistingFile);
+  app.add_option("--hold-at-s", hold_at_s,
+                 "Lockstep, one vehicle: hold after the state at each of these simulated times is answered, until "
+                 "SIGUSR1 (the soak runner's hold points; comma-separated)")
+      ->delimiter(',')
+      ->check(CLI::Range(0.0, 1e9));
   CLI11_PARSE(app, argc, argv);
   dive::node::apply_logging(common);
   if (const int rc = dive::node::check_security(common, "plant", "dive-plant")) return rc;
@@ -30,6 +36,10 @@ int main(int argc, char** argv) {
     auto sim_cfg = dive::config::load_sim_config(common.config_dir);
     auto svc = dive::node::load_service_config(common.config_dir).plant;
     if (!mode.empty()) svc.mode = mode;
+    if (!hold_at_s.empty() && (svc.mode != "lockstep" || common.vehicle_ids.size() != 1)) {
+      spdlog::error("dive-plant: --hold-at-s needs --mode lockstep and one vehicle");
+      return 2;
+    }
     svc.rate_hz = rate_hz.value_or(svc.rate_hz);
     svc.time_multiplier = multiplier.value_or(svc.time_multiplier);
     svc.initial_depth_m = initial_depth_m.value_or(svc.initial_depth_m);
@@ -37,7 +47,7 @@ int main(int argc, char** argv) {
     sim_cfg.disturbance.seed = seed.value_or(sim_cfg.disturbance.seed);
     const auto environment =
         environment_file.empty() ? dive::config::EnvironmentConfig{} : dive::config::load_environment(environment_file);
-    dive::plant::PlantNode node(common, sim_cfg, svc, environment);
+    dive::plant::PlantNode node(common, sim_cfg, svc, environment, hold_at_s);
     if (const int rc = dive::node::enter_realtime(common, "plant", "dive-plant")) return rc;
     node.run(max_steps);
   } catch (const dive::config::ConfigError& e) {

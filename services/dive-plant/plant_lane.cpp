@@ -23,7 +23,7 @@ model::WorldParams lane_world(model::WorldParams fleet_world, std::size_t lane_i
 }
 
 PlantLane::PlantLane(std::string vehicle_id, std::string log_prefix, const model::WorldParams& world,
-                     const node::PlantServiceParams& svc, double speed_ftps)
+                     const node::PlantServiceParams& svc, double speed_ftps, bool sequenced)
     : vehicle_id_(std::move(vehicle_id)),
       log_prefix_(std::move(log_prefix)),
       dt_s_(1.0 / svc.rate_hz),
@@ -31,6 +31,8 @@ PlantLane::PlantLane(std::string vehicle_id, std::string log_prefix, const model
       world_(world),
       safe_{svc.safe_bow_deg * kRadPerDeg, svc.safe_stern_deg * kRadPerDeg},
       command_(safe_),
+      lockstep_(svc.mode == "lockstep"),
+      sequenced_(lockstep_ && sequenced),
       timeout_(svc.command_timeout_s),
       status_period_(std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(svc.status_period_s))) {
   dds::set_string(out_.vehicle_id, vehicle_id_);
@@ -47,6 +49,7 @@ const dive_VehicleState* PlantLane::measured_state(std::int64_t stamp_ns, Clock:
   out_.step = world_.steps();
   out_.sim_time_s = sim_time_s();
   lockstep_gate_.published(out_.step);
+  arbiter_.published(out_.step);
   return &resent_state(stamp_ns, now);
 }
 
@@ -102,26 +105,52 @@ void PlantLane::command_invalid(const dive_HydroplaneCommand& c, const std::stri
 }
 
 bool PlantLane::apply_command(const dive_HydroplaneCommand& c, double monotonic_s, std::int64_t stamp_ns) {
+  // Lockstep: the planes of a step are the first answer to that step's state. A late answer to an older
+  // state, a second answer to this one (two writers around a take-over) or a writer's held rewrite
+  // would otherwise set the planes the awaited step is integrated with, depending on which sample
+  // happened to arrive last (docs/determinism.md, mechanism 6).
+  if (lockstep_ && (c.step != lockstep_gate_.awaited_step() || lockstep_gate_.answered())) {
+    ++not_awaited_;
+    return false;
+  }
   command_ = {c.bow_rad, c.stern_rad};
   ++applied_;
-  bool changed = false;
-  // Compared in place: no string is built for the steady state (the same source every step).
-  const std::string_view src(c.source_id, strnlen(c.source_id, sizeof c.source_id));
-  if (src != source_.source()) {
-    if (const auto change = source_.observe(std::string(src))) {
-      spdlog::info("{}command source '{}' -> '{}' at step {} (wall {} ns)", log_prefix_, change->previous,
-                   change->current, world_.steps(), stamp_ns);
-      dds::set_string_truncated(status_.previous_command_source, change->previous);
-      dds::set_string_truncated(status_.command_source, change->current);
-      status_.command_source_changes = source_.changes();
-      status_.source_changed_ns = stamp_ns;
-      status_.source_changed_step = world_.steps();
-      changed = true;
-    }
-  }
-  if (timeout_.on_command(monotonic_s)) spdlog::info("{}commands from '{}' resumed", log_prefix_, src);
+  const bool changed = track_source(std::string_view(c.source_id, strnlen(c.source_id, sizeof c.source_id)), stamp_ns);
+  if (timeout_.on_command(monotonic_s)) spdlog::info("{}commands from '{}' resumed", log_prefix_, source_.source());
   lockstep_gate_.on_command(c.step);
   return changed;
+}
+
+bool PlantLane::offer_command(const dive_HydroplaneCommand& c, Arbiter::Role role, double monotonic_s,
+                              std::int64_t stamp_ns) {
+  if (!arbiter_.offer(role, c.step, {c.bow_rad, c.stern_rad},
+                      std::string(c.source_id, strnlen(c.source_id, sizeof c.source_id)))) {
+    ++not_awaited_;
+    return false;
+  }
+  const auto* decided = arbiter_.decided();
+  if (decided == nullptr) return false;
+  command_ = decided->planes;
+  if (!lockstep_gate_.answered()) ++applied_;  // once per step; a held step may be decided again
+  const bool changed = track_source(decided->source, stamp_ns);
+  if (timeout_.on_command(monotonic_s)) spdlog::info("{}commands from '{}' resumed", log_prefix_, decided->source);
+  lockstep_gate_.on_command(arbiter_.step());
+  return changed;
+}
+
+// Compared in place: no string is built for the steady state (the same source every step).
+bool PlantLane::track_source(std::string_view src, std::int64_t stamp_ns) {
+  if (src == source_.source()) return false;
+  const auto change = source_.observe(std::string(src));
+  if (!change) return false;
+  spdlog::info("{}command source '{}' -> '{}' at step {} (wall {} ns)", log_prefix_, change->previous,
+               change->current, world_.steps(), stamp_ns);
+  dds::set_string_truncated(status_.previous_command_source, change->previous);
+  dds::set_string_truncated(status_.command_source, change->current);
+  status_.command_source_changes = source_.changes();
+  status_.source_changed_ns = stamp_ns;
+  status_.source_changed_step = world_.steps();
+  return true;
 }
 
 void PlantLane::apply_timeout(double monotonic_s) {
@@ -157,9 +186,11 @@ void PlantLane::status_written(const dds::WriteStatus& written, const std::strin
 void PlantLane::log_summary(std::uint64_t overruns, std::uint64_t refused_writers) const {
   spdlog::info("{}dive-plant: stopped after {} steps ({:.1f} s simulated), {} overruns, {} rejected commands, "
                "{} command timeouts, {} state write timeouts, {} state write errors, {} samples dropped by the sensor "
-               "model, {} commands applied, {} command source changes, {} commands refused from {} foreign writers",
+               "model, {} commands applied, {} command source changes, {} commands refused from {} foreign writers, "
+               "{} lockstep commands not answering the awaited step",
                log_prefix_, world_.steps(), sim_time_s(), overruns, rejected_, timeout_.timeouts(), write_timeouts_,
-               write_errors_, world_.sensor_dropped(), applied_, source_.changes(), foreign_, refused_writers);
+               write_errors_, world_.sensor_dropped(), applied_, source_.changes(), foreign_, refused_writers,
+               not_awaited_);
 }
 
 }  // namespace dive::plant

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "dds/dive_topics.hpp"
 #include "dds/writer.hpp"
@@ -37,8 +38,12 @@ class PlantLane {
  public:
   using Clock = std::chrono::steady_clock;
 
+  using Arbiter = node::StepArbiter<model::PlaneAngles>;
+
+  // `sequenced`: lockstep with the command writers matched in shared ownership (node::sequenced_lockstep):
+  // the planes of a step are chosen by offer_command's roles, not by apply_command's arrival order.
   PlantLane(std::string vehicle_id, std::string log_prefix, const model::WorldParams& world,
-            const node::PlantServiceParams& svc, double speed_ftps);
+            const node::PlantServiceParams& svc, double speed_ftps, bool sequenced = false);
 
   [[nodiscard]] const std::string& vehicle_id() const { return vehicle_id_; }
   [[nodiscard]] std::uint64_t steps() const { return world_.steps(); }
@@ -62,9 +67,16 @@ class PlantLane {
   // Not finite or not valid: counted and logged (rate-limited), never applied.
   void command_nonfinite(const dive_HydroplaneCommand& c);
   void command_invalid(const dive_HydroplaneCommand& c, const std::string& why);
-  // A valid command from an allowed writer: it drives the planes. Returns true when the source changed
+  // A valid command from an allowed writer: it drives the planes (in lockstep only the first answer to
+  // the awaited step does; the others are counted, not applied). Returns true when the source changed
   // (the caller then publishes the status at once: take-over latency is measured from its stamp).
   bool apply_command(const dive_HydroplaneCommand& c, double monotonic_s, std::int64_t stamp_ns);
+  // Sequenced lockstep: an answer from a writer of `role`; the step's planes once the arbiter decided
+  // (node::StepArbiter). Returns true when the source changed, as apply_command.
+  bool offer_command(const dive_HydroplaneCommand& c, Arbiter::Role role, double monotonic_s, std::int64_t stamp_ns);
+  [[nodiscard]] bool sequenced() const { return sequenced_; }
+  // A hold point: reported in the status (PlantStatus.holding).
+  void set_holding(bool holding) { status_.holding = holding; }
   // Realtime: no valid command for command_timeout_s -> safe angles.
   void apply_timeout(double monotonic_s);
 
@@ -78,12 +90,15 @@ class PlantLane {
 
  private:
   [[nodiscard]] double sim_time_s() const { return static_cast<double>(world_.steps()) * dt_s_; }
+  bool track_source(std::string_view source, std::int64_t stamp_ns);
 
   std::string vehicle_id_, log_prefix_;
   double dt_s_;
   double speed_ftps_;
   model::World world_;
   model::PlaneAngles safe_, command_;
+  bool lockstep_, sequenced_;
+  Arbiter arbiter_;
   node::LockstepGate lockstep_gate_;
   node::CommandTimeout timeout_;
   node::CommandSourceTracker source_;
@@ -95,6 +110,7 @@ class PlantLane {
   dive_PlantStatus status_{};
   std::uint64_t seq_ = 0, write_timeouts_ = 0, write_errors_ = 0, states_published_ = 0;
   std::uint64_t rejected_ = 0, applied_ = 0, foreign_ = 0;
+  std::uint64_t not_awaited_ = 0;  // lockstep: valid commands for another step, or a second answer (not applied)
   std::uint64_t status_seq_ = 0, status_write_failures_ = 0;
 };
 

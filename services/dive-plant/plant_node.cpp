@@ -13,13 +13,13 @@ namespace dive::plant {
 namespace {
 
 std::vector<PlantLane> make_lanes(const node::CommonOptions& common, const model::WorldParams& world,
-                                  const node::PlantServiceParams& svc, double speed_ftps) {
+                                  const node::PlantServiceParams& svc, double speed_ftps, bool sequenced) {
   const bool fleet = common.vehicle_ids.size() > 1;
   std::vector<PlantLane> lanes;
   lanes.reserve(common.vehicle_ids.size());
   for (std::size_t i = 0; i < common.vehicle_ids.size(); ++i) {
     const auto& id = common.vehicle_ids[i];
-    lanes.emplace_back(id, fleet ? "[" + id + "] " : std::string{}, lane_world(world, i), svc, speed_ftps);
+    lanes.emplace_back(id, fleet ? "[" + id + "] " : std::string{}, lane_world(world, i), svc, speed_ftps, sequenced);
   }
   return lanes;
 }
@@ -41,13 +41,15 @@ model::WorldParams world_params(const sim::SimConfig& sim_cfg, const node::Plant
 }
 
 PlantNode::PlantNode(const node::CommonOptions& common, const sim::SimConfig& sim_cfg,
-                     const node::PlantServiceParams& svc, const config::EnvironmentConfig& environment)
+                     const node::PlantServiceParams& svc, const config::EnvironmentConfig& environment,
+                     const std::vector<double>& hold_at_s)
     : common_(common),
       svc_(svc),
       lockstep_(svc.mode == "lockstep"),
-      lanes_(make_lanes(common, world_params(sim_cfg, svc, environment), svc, sim_cfg.plant.speed_ftps)),
-      lane_index_(index_lanes(lanes_)),
       qos_(dds::load_qos_profiles(common.config_dir + "/qos.yaml")),
+      sequenced_(lockstep_ && node::sequenced_lockstep(qos_)),
+      lanes_(make_lanes(common, world_params(sim_cfg, svc, environment), svc, sim_cfg.plant.speed_ftps, sequenced_)),
+      lane_index_(index_lanes(lanes_)),
       link_(node::make_participant(common), qos_),
       status_topic_(dds::make_topic<dive_PlantStatus>(link_.participant, qos_)),
       status_writer_(link_.participant, status_topic_, dds::profile_for<dive_PlantStatus>(qos_)),
@@ -55,8 +57,18 @@ PlantNode::PlantNode(const node::CommonOptions& common, const sim::SimConfig& si
       waitset_(link_.participant),
       command_ready_(link_.command_reader),
       shutdown_(waitset_),
-      gate_(link_.command_reader.handle(), node::command_writer_strengths(qos_)) {
+      gate_(link_.command_reader.handle(), node::command_writer_strengths(qos_)),
+      holds_(hold_at_s, 1.0 / svc.rate_hz) {
+  using Role = PlantLane::Arbiter::Role;
+  if (!lockstep_ && node::sequenced_lockstep(qos_))
+    throw config::ConfigError(common.config_dir + "/qos.yaml: profiles.command.ownership: shared (sequenced "
+                              "lockstep) needs plant.mode lockstep (allowed: exclusive in realtime)");
+  for (const auto& [name, role] : {std::pair{"command", Role::Autopilot}, {"command_backup", Role::Standby},
+                                   {"command_override", Role::Override}})
+    roles_[qos_.at(name).ownership_strength] = role;
   waitset_.attach(command_ready_);
+  if (sequenced_) spdlog::info("dive-plant: sequenced lockstep (shared command ownership): each step's planes by role");
+  if (!holds_.empty()) spdlog::info("dive-plant: {} hold points (release: SIGUSR1)", holds_.steps().size());
   const std::string vehicles =
       lanes_.size() == 1 ? "vehicle '" + lanes_.front().vehicle_id() + "'"
                          : std::to_string(lanes_.size()) + " vehicles ('" + lanes_.front().vehicle_id() + "' .. '" +
@@ -110,7 +122,8 @@ void PlantNode::dispatch(const dds::Sample<dive_HydroplaneCommand>& sample) {
   if (!sample.info.valid_data) return;
   const auto& c = sample.data;
   PlantLane* lane = lane_for(c);
-  if (const auto verdict = gate_.judge(sample.info.publication_handle); !verdict.allowed) {
+  const auto verdict = gate_.judge(sample.info.publication_handle);
+  if (!verdict.allowed) {
     const auto writer = static_cast<std::uint64_t>(sample.info.publication_handle);
     if (lane != nullptr) {
       lane->command_foreign(c, writer, verdict.strength, verdict.first_sample, gate_.refused_writers());
@@ -122,6 +135,12 @@ void PlantNode::dispatch(const dds::Sample<dive_HydroplaneCommand>& sample) {
   if (lane == nullptr) return;
   if (!node::finite(c)) return lane->command_nonfinite(c);
   if (const auto why = node::invalid_reason(c); !why.empty()) return lane->command_invalid(c, why);
+  if (sequenced_) {
+    const auto role = verdict.strength ? roles_.find(*verdict.strength) : roles_.end();
+    if (role == roles_.end()) return;  // the gate allows only configured strengths: not reached
+    if (lane->offer_command(c, role->second, monotonic_s(), dds::wall_clock_ns())) publish_status(*lane);
+    return;
+  }
   if (lane->apply_command(c, monotonic_s(), dds::wall_clock_ns())) publish_status(*lane);
 }
 
@@ -210,7 +229,7 @@ void PlantNode::run_lockstep(std::uint64_t max_steps) {
     auto wake = now + resend;
     for (auto& lane : lanes_) {
       if (max_steps > 0 && lane.steps() >= max_steps) continue;
-      if (lane.lockstep_answered()) {
+      if (lane.lockstep_answered() && !held(lane)) {
         advance_lockstep(lane, max_steps);
       } else if (now - lane.last_sent() >= resend) {
         send(lane, lane.resent_state(dds::wall_clock_ns(), now));
@@ -221,6 +240,24 @@ void PlantNode::run_lockstep(std::uint64_t max_steps) {
     if (all_done(max_steps)) break;
     waitset_.wait(std::chrono::duration_cast<dds::Duration>(std::max(wake - Clock::now(), Clock::duration::zero())));
   }
+}
+
+bool PlantNode::held(PlantLane& lane) {
+  if (!holds_.holds_at(lane.steps())) return false;
+  if (!holding_) {
+    holding_ = true;
+    lane.set_holding(true);
+    publish_status(lane);
+    spdlog::info("hold at step {} ({:.3f} s): waiting for SIGUSR1", lane.steps(), static_cast<double>(lane.steps()) / svc_.rate_hz);
+  }
+  if (release_.count() <= releases_seen_) return true;
+  ++releases_seen_;
+  holds_.release(lane.steps());
+  holding_ = false;
+  lane.set_holding(false);
+  publish_status(lane);
+  spdlog::info("released at step {}, {} hold points left", lane.steps(), holds_.remaining());
+  return false;
 }
 
 void PlantNode::run(std::uint64_t max_steps) {

@@ -14,7 +14,10 @@
 //   state (overruns counted per tick, never caught up, reported in every lane's status); lockstep: each
 //   lane advances one step as soon as the command answering its current step arrived, republishing its
 //   state every lockstep_resend_s for late joiners. --max-steps applies per lane; run returns when
-//   every lane reached it.
+//   every lane reached it. Sequenced lockstep (qos.yaml command profiles shared, node::sequenced_lockstep):
+//   the planes of each step are picked by writer role (PlantLane::offer_command), not by arrival. Hold
+//   points (--hold-at-s, one vehicle, lockstep): the plant stops after the state of that step is answered,
+//   says so in its status, republishes the state and waits for SIGUSR1 (hold_points.hpp).
 // - PlantStatus (counters, who commands the planes and since when) goes out per lane every
 //   status_period_s of wall time and at once on every command-source change. The loop never dies of a
 //   DDS error: a failed write is counted, reported in PlantStatus and a rate-limited log line, and the
@@ -23,6 +26,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <utility>
@@ -40,6 +44,7 @@
 #include "node/plant_protocol.hpp"
 #include "node/service_config.hpp"
 #include "node/wire.hpp"
+#include "hold_points.hpp"
 #include "plant_lane.hpp"
 
 namespace dive::plant {
@@ -50,8 +55,9 @@ model::WorldParams world_params(const sim::SimConfig& sim_cfg, const node::Plant
 
 class PlantNode {
  public:
+  // `hold_at_s`: lockstep hold points (simulated s; see HoldPoints), empty for none.
   PlantNode(const node::CommonOptions& common, const sim::SimConfig& sim_cfg, const node::PlantServiceParams& svc,
-            const config::EnvironmentConfig& environment);
+            const config::EnvironmentConfig& environment, const std::vector<double>& hold_at_s = {});
   // Runs until SIGINT/SIGTERM, or until every lane made max_steps steps (0 = no limit).
   void run(std::uint64_t max_steps);
 
@@ -61,6 +67,8 @@ class PlantNode {
   void log_overrun(Clock::time_point woke, Clock::duration late, Clock::duration last_tick,
                    Clock::duration slept) const;
   void run_lockstep(std::uint64_t max_steps);
+  // Hold points: true while `lane` waits at one (its status says so), false once released or none.
+  bool held(PlantLane& lane);
   void send(PlantLane& lane, const dive_VehicleState& state);
   bool publish(PlantLane& lane);
   void advance_lockstep(PlantLane& lane, std::uint64_t max_steps);
@@ -75,11 +83,12 @@ class PlantNode {
   const node::CommonOptions& common_;
   node::PlantServiceParams svc_;
   bool lockstep_;
+  dds::QosProfiles qos_;
+  bool sequenced_;
   std::vector<PlantLane> lanes_;
   // (vehicle_id, index in lanes_), sorted by id: a command finds its lane without building a string.
   std::vector<std::pair<std::string, std::size_t>> lane_index_;
 
-  dds::QosProfiles qos_;
   node::PlantLink link_;
   dds::Topic<dive_PlantStatus> status_topic_;
   dds::Writer<dive_PlantStatus> status_writer_;
@@ -92,6 +101,11 @@ class PlantNode {
   // the sample (source_id is the sender's claim).
   node::CommandWriterGate gate_;
   Clock::time_point started_ = Clock::now();
+  std::map<std::int32_t, PlantLane::Arbiter::Role> roles_;  // sequenced lockstep: writer strength -> role
+  HoldPoints holds_;
+  ReleaseSignal release_;
+  std::uint64_t releases_seen_ = 0;
+  bool holding_ = false;
 
   std::vector<dds::Sample<dive_HydroplaneCommand>> batch_;  // reused: no allocation per take
   static constexpr std::uint64_t kOverrunsLogged = 20;  // each of the first, then every 100th

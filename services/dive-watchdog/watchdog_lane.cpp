@@ -51,7 +51,8 @@ void InvalidSamples::count(const char* topic, const std::string& why) {
 
 WatchdogLane::WatchdogLane(std::string vehicle_id, std::string log_prefix, const sim::SimConfig& sim_cfg,
                            const model::DivePlaneModel& nominal_model, const node::ServiceConfig& svc,
-                           const config::WatchdogConfig& wd, const LaneWriters& writers, InvalidSamples& invalid)
+                           const config::WatchdogConfig& wd, const LaneWriters& writers, InvalidSamples& invalid,
+                           bool sequenced)
     : vehicle_id_(std::move(vehicle_id)),
       log_(std::move(log_prefix)),
       svc_(svc),
@@ -62,7 +63,9 @@ WatchdogLane::WatchdogLane(std::string vehicle_id, std::string log_prefix, const
       envelope_(sim_cfg.autopilot.omega1_radps, sim_cfg.autopilot.zeta1),
       safe_{svc.plant.safe_bow_deg * kRadPerDeg, svc.plant.safe_stern_deg * kRadPerDeg},
       status_deadline_s_(wd.supervisor.status_deadline_s),
-      clock_({.min_dt_s = svc.autopilot.min_dt_s, .max_dt_s = svc.autopilot.max_dt_s}) {
+      clock_({.min_dt_s = svc.autopilot.min_dt_s, .max_dt_s = svc.autopilot.max_dt_s}),
+      sequenced_(sequenced),
+      state_timeout_s_(wd.supervisor.state_timeout_s) {
   wire_limits_.plane_angle_max_rad = sim_cfg.plant.plane_limit_deg * kRadPerDeg;
   dds::set_string(cmd_.vehicle_id, vehicle_id_);
   dds::set_string(cmd_.source_id, "backup");
@@ -157,7 +160,11 @@ bool WatchdogLane::on_state(const dive_VehicleState& s, double awake_s) {
   }
   const auto tick = clock_.observe(s.sim_time_s);
   using Verdict = control::SampleClock::Verdict;
-  if (tick.verdict == Verdict::Repeat) return false;  // republished step: already answered
+  if (tick.verdict == Verdict::Repeat) {  // republished step: already answered
+    // Sequenced lockstep: a plant that republishes (waiting, or at a hold point) is alive.
+    if (sequenced_) last_state_at_s_ = awake_s;
+    return false;
+  }
   const bool nominal = nominal_this_cycle_;
   const double dt = tick.dt_s;
   last_state_at_s_ = awake_s;
@@ -183,6 +190,7 @@ bool WatchdogLane::on_state(const dive_VehicleState& s, double awake_s) {
     envelope_.reset(s.depth_m, s.depth_rate_mps);
     envelope_error_m_ = 0.0;
   }
+  backup_planes_ = u;
   const bool safe = supervisor_.mode() == sv::Mode::Safe;
   const auto planes = safe ? safe_ : u;
   cmd_.step = s.step;
@@ -191,7 +199,9 @@ bool WatchdogLane::on_state(const dive_VehicleState& s, double awake_s) {
   cmd_.seq = ++cmd_seq_;
   cmd_.stamp_ns = dds::wall_clock_ns();
   dds::set_string(cmd_.source_id, safe ? "safe" : "backup");
-  if (nominal) {
+  if (sequenced_) {
+    // Answered by process_ready once the verdict for this state is made.
+  } else if (nominal) {
     if (!writers_.standby.try_write(cmd_)) spdlog::debug("{}standby command write failed at step {}", log_, s.step);
   } else {
     write_override();
@@ -203,7 +213,7 @@ bool WatchdogLane::on_state(const dive_VehicleState& s, double awake_s) {
 
 void WatchdogLane::end_cycle(double awake_s, double since_last_stall_s, bool writer_alive) {
   last_cycle_ = Clock::now();
-  hold_planes_without_state();
+  if (!sequenced_) hold_planes_without_state();  // sequenced: no ownership to keep, every state is answered
   const double now = clock_.elapsed_s();  // vehicle time, never going back across plant restarts
   const auto in = inputs(awake_s, since_last_stall_s, writer_alive);
   resume_requested_ = false;
@@ -307,6 +317,53 @@ void WatchdogLane::restart_on_time_reset() {
   envelope_error_m_ = 0.0;
   publish(decision);
   take_planes_now(decision.mode);
+}
+
+bool WatchdogLane::status_in_for(std::uint64_t step, double awake_s) const {
+  if (!last_status_ || !last_answered_step_) return true;  // no autopilot heard, or the first state
+  if (last_status_->step >= step) return true;
+  // Expected only from an autopilot that answered the state before: one that is dead, or restarted
+  // and not yet on the stream, is not waited for at every step.
+  if (last_status_->step != *last_answered_step_) return true;
+  return awake_s - last_status_at_s_.value_or(0.0) > status_deadline_s_;
+}
+
+int WatchdogLane::process_ready(double awake_s, double since_last_stall_s, bool writer_alive) {
+  int answered = 0;
+  while (!pending_.empty()) {
+    const dive_VehicleState s = pending_.front();
+    if (!status_in_for(s.step, awake_s)) break;
+    pending_.pop_front();
+    begin_cycle();
+    if (!on_state(s, awake_s)) continue;
+    end_cycle(awake_s, since_last_stall_s, writer_alive);
+    answer();
+    last_answered_step_ = s.step;
+    ++answered;
+  }
+  return answered;
+}
+
+bool WatchdogLane::plant_silent(double awake_s) const {
+  return awake_s - last_state_at_s_.value_or(0.0) > state_timeout_s_;
+}
+
+// The answer to the last state, after the verdict on it: the standby writer when NOMINAL (the plant then
+// takes the autopilot's answer to the same step), the override with the backup's or the safe planes else.
+void WatchdogLane::answer() {
+  const auto mode = supervisor_.mode();
+  const bool safe = mode == sv::Mode::Safe;
+  const auto planes = safe ? safe_ : backup_planes_;
+  cmd_.bow_rad = planes.bow_rad;
+  cmd_.stern_rad = planes.stern_rad;
+  dds::set_string(cmd_.source_id, safe ? "safe" : "backup");
+  cmd_.seq = ++cmd_seq_;
+  cmd_.stamp_ns = dds::wall_clock_ns();
+  if (mode == sv::Mode::Nominal) {
+    if (!writers_.standby.try_write(cmd_)) spdlog::debug("{}standby command write failed at step {}", log_, cmd_.step);
+  } else {
+    write_override();
+  }
 }
 
 }  // namespace dive::watchdog

@@ -24,6 +24,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <deque>
 #include <optional>
 #include <string>
 
@@ -68,7 +69,8 @@ class WatchdogLane {
   // `log_prefix` starts every log line about this vehicle ("" for a single vehicle, "[sub7] " in a fleet).
   WatchdogLane(std::string vehicle_id, std::string log_prefix, const sim::SimConfig& sim_cfg,
                const model::DivePlaneModel& nominal_model, const node::ServiceConfig& svc,
-               const config::WatchdogConfig& wd, const LaneWriters& writers, InvalidSamples& invalid);
+               const config::WatchdogConfig& wd, const LaneWriters& writers, InvalidSamples& invalid,
+               bool sequenced = false);
 
   [[nodiscard]] const std::string& vehicle_id() const { return vehicle_id_; }
   [[nodiscard]] supervision::Mode mode() const { return supervisor_.mode(); }
@@ -96,6 +98,19 @@ class WatchdogLane {
   void end_cycle(double awake_s, double since_last_stall_s, bool writer_alive);
   [[nodiscard]] Clock::time_point last_cycle() const { return last_cycle_; }
 
+  // Sequenced lockstep (node::sequenced_lockstep, docs/determinism.md): the verdict for state k is made
+  // from state k and the autopilot's status for step k, whatever their arrival order. A state waits in
+  // the queue until that status is in, or the autopilot is not expected to answer it (it did not answer
+  // the state before), or the status deadline passed (a dead or frozen autopilot: that is the fault);
+  // then on_state, end_cycle and the answer (standby when NOMINAL: the plant takes the autopilot's
+  // answer; override otherwise). Returns the states answered.
+  [[nodiscard]] bool sequenced() const { return sequenced_; }
+  void queue_state(const dive_VehicleState& s) { pending_.push_back(s); }
+  int process_ready(double awake_s, double since_last_stall_s, bool writer_alive);
+  // Sequenced lockstep without a new state: the supervisor runs only when the plant has gone silent
+  // for longer than the state timeout (a frozen plant goes SAFE), not on every wait slice.
+  [[nodiscard]] bool plant_silent(double awake_s) const;
+
  private:
   void adopt_mission_from_ack();
   void resend_mission_if_missing();
@@ -106,6 +121,8 @@ class WatchdogLane {
   void hold_planes_without_state();
   void write_override();
   void restart_on_time_reset();
+  [[nodiscard]] bool status_in_for(std::uint64_t step, double awake_s) const;
+  void answer();
   [[nodiscard]] static double seconds_since(Clock::time_point t);
 
   std::string vehicle_id_, log_;
@@ -139,6 +156,11 @@ class WatchdogLane {
   std::uint64_t cmd_seq_ = 0, event_seq_ = 0, override_write_failures_ = 0;
   bool override_registered_ = false;
   double last_debug_s_ = -1.0;
+  bool sequenced_;
+  double state_timeout_s_;
+  std::deque<dive_VehicleState> pending_;            // sequenced: states waiting for their status
+  std::optional<std::uint64_t> last_answered_step_;  // sequenced: the last state answered
+  model::PlaneAngles backup_planes_{};               // the backup's answer to the last state
 };
 
 }  // namespace dive::watchdog

@@ -53,6 +53,7 @@ WatchdogNode::WatchdogNode(const node::CommonOptions& common, const sim::SimConf
       request_ready_(request_reader_),
       shutdown_(waitset_),
       writers_{standby_writer_, override_writer_, reference_writer_, event_writer_},
+      sequenced_(node::sequenced_lockstep(dds_.qos)),
       nominal_model_(sim_cfg.plant),
       awake_(kAwakeMaxStepS),
       heartbeat_(node::make_heartbeat(common)) {
@@ -65,8 +66,11 @@ WatchdogNode::WatchdogNode(const node::CommonOptions& common, const sim::SimConf
   for (const auto& id : common.vehicle_ids) {
     lane_index_.emplace(id, lanes_.size());
     lanes_.emplace_back(id, fleet ? "[" + id + "] " : std::string{}, sim_cfg, nominal_model_, svc, wd, writers_,
-                        invalid_);
+                        invalid_, sequenced_);
   }
+  if (sequenced_)
+    spdlog::info("dive-watchdog: sequenced lockstep (shared command ownership): one verdict per state, paired "
+                 "with the autopilot's status of the same step");
   lane_touched_.assign(lanes_.size(), false);
   if (fleet)
     spdlog::info("dive-watchdog: {} vehicles ({} .. {}) domain {}, recovery {} s, status deadline {} s", lanes_.size(),
@@ -113,9 +117,20 @@ void WatchdogNode::run() {
     take_states();
     poll_status_liveliness();
     const double awake_s = awake_now_s();
-    for (std::size_t i = 0; i < lanes_.size(); ++i)
-      if (lane_touched_[i])
-        lanes_[i].end_cycle(awake_s, awake_.since_last_stall_s(), status_writer_alive(lanes_[i].status_writer()));
+    for (std::size_t i = 0; i < lanes_.size(); ++i) {
+      auto& lane = lanes_[i];
+      const bool alive = status_writer_alive(lane.status_writer());
+      if (!sequenced_) {
+        if (lane_touched_[i]) lane.end_cycle(awake_s, awake_.since_last_stall_s(), alive);
+        continue;
+      }
+      // Sequenced lockstep: a verdict per state, once its status is in (WatchdogLane::process_ready);
+      // without states, only a silent plant is judged.
+      if (lane.process_ready(awake_s, awake_.since_last_stall_s(), alive) > 0)
+        heartbeat_.beat();
+      else if (lane_touched_[i] && lane.plant_silent(awake_s))
+        lane.end_cycle(awake_s, awake_.since_last_stall_s(), alive);
+    }
   }
   std::uint64_t override_failures = 0;
   std::array<std::size_t, 3> in_mode{};  // lanes per Mode, for the fleet's summary
@@ -197,7 +212,9 @@ void WatchdogNode::take_states() {
   for (const auto& s : states_) {
     if (!s.info.valid_data || !node::valid_string(s.data.vehicle_id)) continue;
     auto* lane = lane_for(s.data.vehicle_id);
-    if (lane != nullptr && lane->on_state(s.data, awake_now_s())) heartbeat_.beat();
+    if (lane == nullptr) continue;
+    if (sequenced_) lane->queue_state(s.data);
+    else if (lane->on_state(s.data, awake_now_s())) heartbeat_.beat();
   }
 }
 

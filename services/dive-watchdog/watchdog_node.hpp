@@ -68,6 +68,7 @@ class WatchdogNode {
   dds::ReadCondition state_ready_, status_ready_, request_ready_;
   dds::ShutdownSignal shutdown_;
   LaneWriters writers_;
+  bool sequenced_;  // node::sequenced_lockstep: verdicts per state (WatchdogLane::process_ready)
 
   model::DivePlaneModel nominal_model_;
   InvalidSamples invalid_;

@@ -28,6 +28,10 @@ int watch_command(const node::CommonOptions& o, const WatchArgs& a) {
   auto plant_status_topic = dds::make_topic<dive_PlantStatus>(s.participant, s.qos);
   dds::Reader<dive_PlantStatus> plant_status_reader(s.participant, plant_status_topic,
                                                     dds::profile_for<dive_PlantStatus>(s.qos));
+  // The autopilot's own view (its step, mission, control), for a runner acting at a plant's hold point.
+  auto autopilot_status_topic = dds::make_topic<dive_AutopilotStatus>(s.participant, s.qos);
+  dds::Reader<dive_AutopilotStatus> autopilot_status_reader(s.participant, autopilot_status_topic,
+                                                            dds::profile_for<dive_AutopilotStatus>(s.qos));
   dds::WaitSet ws(s.participant);
   dds::ReadCondition ready(s.state_reader), event_ready(event_reader);
   ws.attach(ready);
@@ -36,6 +40,8 @@ int watch_command(const node::CommonOptions& o, const WatchArgs& a) {
   const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / a.rate_hz));
   auto next = Clock::now();
   std::string mode = "-", source = "-";
+  bool plant_holding = false;
+  std::optional<dive_AutopilotStatus> autopilot;
   if (!a.json)
     std::printf("%10s %10s %10s %10s %10s %10s %8s %8s\n", "sim_s", "depth_m", "pitch_deg", "rate_mps", "bow_deg",
                 "stern_deg", "mode", "source");
@@ -49,7 +55,16 @@ int watch_command(const node::CommonOptions& o, const WatchArgs& a) {
                     node::sanitized(e.detail).c_str());
     }
     for (const auto& p : plant_status_reader.take())
-      if (node::sanitized(p.vehicle_id) == o.vehicle_id) source = node::sanitized(p.command_source);
+      if (node::sanitized(p.vehicle_id) == o.vehicle_id) {
+        source = node::sanitized(p.command_source);
+        plant_holding = p.holding;
+      }
+    for (auto batch = autopilot_status_reader.take(kTakeBatch); !batch.empty();
+         batch = autopilot_status_reader.take(kTakeBatch)) {
+      for (const auto& ap : batch)
+        if (node::sanitized(ap.vehicle_id) == o.vehicle_id) autopilot = ap;
+      if (batch.size() < kTakeBatch) break;
+    }
     // The topic carries every vehicle of the domain: the newest state of this one.
     std::optional<dive_VehicleState> latest;
     for (auto batch = s.state_reader.take(kTakeBatch); !batch.empty(); batch = s.state_reader.take(kTakeBatch)) {
@@ -64,6 +79,12 @@ int watch_command(const node::CommonOptions& o, const WatchArgs& a) {
       auto j = state_json(st);
       j["mode"] = mode;
       j["command_source"] = source;
+      j["plant_holding"] = plant_holding;
+      if (autopilot) {
+        j["autopilot_step"] = autopilot->step;
+        j["autopilot_has_mission"] = autopilot->has_mission;
+        j["autopilot_request_id"] = autopilot->reference_request_id;
+      }
       j["stamp_ns"] = st.stamp_ns;
       std::cout << j.dump() << std::endl;
     } else {

@@ -41,6 +41,10 @@ dive_add_gtest(core_unit_test
 dive_add_gtest(plant_protocol_test plant_protocol_test.cpp)
 target_include_directories(plant_protocol_test PRIVATE ${PROJECT_SOURCE_DIR}/common)
 
+# dive-plant's hold points (services/dive-plant/hold_points.hpp): pure, built from the service's source.
+dive_add_gtest(hold_points_test hold_points_test.cpp ${PROJECT_SOURCE_DIR}/services/dive-plant/hold_points.cpp)
+target_include_directories(hold_points_test PRIVATE ${PROJECT_SOURCE_DIR}/services/dive-plant)
+
 # Plant transport delays (issue 13): the delay line, the World's shifts and the plant.yaml keys.
 dive_add_gtest(transport_delay_test transport_delay_test.cpp LINK dive_config
                DEFINITIONS DIVE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")

@@ -12,6 +12,7 @@
 #include "config/watchdog_config.hpp"
 #include "dds/qos_config.hpp"
 #include "node/service_config.hpp"
+#include "node/wire.hpp"
 
 namespace {
 namespace fs = std::filesystem;
@@ -93,15 +94,25 @@ TEST(ConfigAcrossFiles, EqualStrengthsAreRefused) {
   expect_names(load_error(dir), dir, "qos.yaml", "profiles.command_override.strength", "> profiles.command.strength (20)");
 }
 
-TEST(ConfigAcrossFiles, SharedCommandOwnershipIsRefused) {
+TEST(ConfigAcrossFiles, MixedCommandOwnershipIsRefused) {
   auto qos = dive::dds::load_qos_profiles(DIVE_CONFIG_DIR "/qos.yaml");
   qos.at("command_backup").ownership = dive::dds::Ownership::Shared;
   try {
     dive::node::check_command_strengths(qos, "cfg");
     FAIL();
   } catch (const ConfigError& e) {
-    expect_names(e.what(), "cfg", "qos.yaml", "profiles.command_backup.ownership", "exclusive)");
+    expect_names(e.what(), "cfg", "qos.yaml", "profiles.command_backup.ownership", "as profiles.command.ownership (exclusive)");
   }
+}
+
+// All three shared is sequenced lockstep (docs/determinism.md): accepted, and what the plant reads it as.
+TEST(ConfigAcrossFiles, AllSharedCommandOwnershipIsSequencedLockstep) {
+  auto qos = dive::dds::load_qos_profiles(DIVE_CONFIG_DIR "/qos.yaml");
+  EXPECT_FALSE(dive::node::sequenced_lockstep(qos));
+  for (const char* name : {"command", "command_backup", "command_override"})
+    qos.at(name).ownership = dive::dds::Ownership::Shared;
+  EXPECT_NO_THROW(dive::node::check_command_strengths(qos, "cfg"));
+  EXPECT_TRUE(dive::node::sequenced_lockstep(qos));
 }
 
 // Plant step against the 10 ms noise hold: whole multiples and whole fractions only.

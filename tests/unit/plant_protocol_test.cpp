@@ -69,3 +69,68 @@ TEST(CommandSourceTracker, ReportsEveryChangeOfWhoDrives) {
   EXPECT_EQ(s.changes(), 3u);
   EXPECT_EQ(s.source(), "l1");
 }
+
+// Sequenced lockstep: the step's planes follow the watchdog's verdict, whatever order the answers came in.
+namespace {
+struct TestPlanes {
+  double bow_rad, stern_rad;
+};
+using Arbiter = dive::node::StepArbiter<TestPlanes>;
+using Role = Arbiter::Role;
+}  // namespace
+
+TEST(StepArbiter, ADeferringWatchdogWaitsForTheAutopilotsAnswerInEitherOrder) {
+  for (const bool autopilot_first : {true, false}) {
+    Arbiter a;
+    a.published(5);
+    if (autopilot_first) {
+      EXPECT_TRUE(a.offer(Role::Autopilot, 5, {0.1, -0.2}, "l1"));
+      EXPECT_EQ(a.decided(), nullptr) << "no verdict yet";
+      EXPECT_TRUE(a.offer(Role::Standby, 5, {0.3, 0.3}, "backup"));
+    } else {
+      EXPECT_TRUE(a.offer(Role::Standby, 5, {0.3, 0.3}, "backup"));
+      EXPECT_EQ(a.decided(), nullptr) << "the watchdog defers, the autopilot has not answered";
+      EXPECT_TRUE(a.offer(Role::Autopilot, 5, {0.1, -0.2}, "l1"));
+    }
+    ASSERT_NE(a.decided(), nullptr);
+    EXPECT_EQ(a.decided()->source, "l1");
+    EXPECT_DOUBLE_EQ(a.decided()->planes.bow_rad, 0.1);
+  }
+}
+
+TEST(StepArbiter, TheOverrideDecidesEvenWhenTheAutopilotAnsweredFirst) {
+  Arbiter a;
+  a.published(9);
+  a.offer(Role::Autopilot, 9, {0.1, 0.1}, "l1");
+  a.offer(Role::Override, 9, {-0.05, 0.02}, "backup");
+  ASSERT_NE(a.decided(), nullptr);
+  EXPECT_EQ(a.decided()->source, "backup");
+  // The override alone decides (a dead autopilot never answers).
+  Arbiter b;
+  b.published(9);
+  b.offer(Role::Override, 9, {0.0, 0.0}, "safe");
+  ASSERT_NE(b.decided(), nullptr);
+  EXPECT_EQ(b.decided()->source, "safe");
+}
+
+TEST(StepArbiter, AnswersToOtherStepsDoNotCountAndANewStepForgetsTheOld) {
+  Arbiter a;
+  a.published(3);
+  EXPECT_FALSE(a.offer(Role::Override, 2, {0.2, 0.2}, "backup"));  // late answer to the previous state
+  EXPECT_FALSE(a.offer(Role::Standby, 4, {0.2, 0.2}, "backup"));
+  EXPECT_EQ(a.decided(), nullptr);
+  a.offer(Role::Override, 3, {0.2, 0.2}, "backup");
+  a.published(4);
+  EXPECT_EQ(a.decided(), nullptr) << "the override of step 3 does not carry over";
+  EXPECT_EQ(a.step(), 4u);
+}
+
+TEST(StepArbiter, ALaterAnswerOfTheSameRoleReplacesTheEarlier) {
+  Arbiter a;
+  a.published(7);
+  a.offer(Role::Override, 7, {0.0, 0.0}, "safe");
+  a.offer(Role::Override, 7, {0.1, -0.1}, "backup");  // SAFE, then BACKUP while the step is held
+  ASSERT_NE(a.decided(), nullptr);
+  EXPECT_EQ(a.decided()->source, "backup");
+  EXPECT_DOUBLE_EQ(a.decided()->planes.stern_rad, -0.1);
+}

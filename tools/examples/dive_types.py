@@ -171,3 +171,4 @@ class PlantStatus(IdlStruct, typename="dive::PlantStatus"):
     source_changed_step: uint64
     commands_foreign: uint64
     foreign_command_writers: uint64
+    holding: bool
