@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -66,6 +67,9 @@ class Recorder final : public TopicRecorder {
         out_(path_),
         row_(std::move(row)) {
     if (!out_) throw std::runtime_error("cannot write " + path_.string() + ": " + std::strerror(errno));
+    // Every double with 17 significant digits, which read back to the same bits: `dive-soak replay`
+    // compares two recordings for a bit-identical trajectory.
+    out_.precision(std::numeric_limits<double>::max_digits10);
     out_ << "recv_ns,writer,vehicle_id,seq,stamp_ns," << header << '\n';
     flush();
   }

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "dds/strings.hpp"
 #include "model/units.hpp"
@@ -244,6 +245,14 @@ sv::SupervisorInputs WatchdogLane::inputs(double awake_s, double since_last_stal
   // them: for one status deadline after its own stall the watchdog judges on the deadline alone.
   in.autopilot_alive = (writer_alive && autopilot_instance_alive_) || since_last_stall_s < status_deadline_s_;
   in.status_age_s = awake_s - last_status_at_s_.value_or(0.0);
+  if (sequenced_) {
+    // Judged by step, not by wall time: the status of this very state is in (fresh), or it is missing
+    // (a missed deadline). The first state a watchdog judges is never paired: whether the autopilot's
+    // answer to it came before the watchdog's own copy of the state is a race.
+    const bool paired = last_status_ && last_state_ && last_answered_step_ && last_status_->step == last_state_->step;
+    in.status_age_s = paired ? 0.0
+                             : std::max(in.status_age_s, std::nextafter(status_deadline_s_, std::numeric_limits<double>::infinity()));
+  }
   if (last_status_) sv::read_status(in, report_of(*last_status_));
   // Hand-back gap (supervision::HandbackGap): the law's answer to state s against the planes applied in s.
   if (last_state_) gap_.applied(last_state_->step, {last_state_->bow_applied_rad, last_state_->stern_applied_rad});

@@ -84,6 +84,7 @@ int watch_command(const node::CommonOptions& o, const WatchArgs& a) {
         j["autopilot_step"] = autopilot->step;
         j["autopilot_has_mission"] = autopilot->has_mission;
         j["autopilot_request_id"] = autopilot->reference_request_id;
+        j["autopilot_in_control"] = autopilot->in_control;
       }
       j["stamp_ns"] = st.stamp_ns;
       std::cout << j.dump() << std::endl;

@@ -1,6 +1,6 @@
 """`dive-soak replay RUN`: the same profile, seed, mode and config flown again, and its vehicle trajectory
 compared with the recorded one sample by sample. The comparison is of the recorder's text (dive-record's
-CSV, 6 significant digits), by plant step, over the steps both recordings span: a lockstep plant re-sends
+CSV, 17 significant digits: equal text is equal bits), by plant step, over the steps both recordings span: a lockstep plant re-sends
 a state it still waits on, so the first row of each step is the state; a step inside that span that one run
 has and the other not is a difference too."""
 import csv
@@ -10,7 +10,7 @@ TRAJECTORY = ("sim_time_s", "depth_m", "pitch_rad", "heave_velocity_mps", "pitch
               "stern_applied_rad")
 # What `dive-soak run` keeps of its command line in the run folder (run.json) for a replay.
 RUN_ARGS = ("profile", "mode", "duration_s", "time_multiplier", "config", "bin_dir", "keystore", "usage_period_s",
-            "disturbance_scale", "seed")
+            "disturbance_scale", "seed", "sequenced", "t0_s", "hold_timeout_s")
 
 
 def trajectory_by_step(path):
