@@ -14,4 +14,11 @@ if(TARGET dive-record AND DEBIAN_PYTHON3)
     set_tests_properties(soak_${profile} PROPERTIES TIMEOUT 900 LABELS soak
                       FIXTURES_REQUIRED keystore ENVIRONMENT "${DIVE_TEST_SECURITY_ENV}")
   endforeach()
+  # Issue 13: two sequenced lockstep runs of the faults profile (600 s, a kill and a restart of the
+  # autopilot) fly the same trajectory bit for bit (determinism_test.py, `dive-soak replay`). About 1 min.
+  add_test(NAME soak_determinism_faults
+           COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/determinism_test.py ${PROJECT_BINARY_DIR}/services
+                   ${PROJECT_SOURCE_DIR}/config ${CMAKE_CURRENT_BINARY_DIR}/determinism)
+  set_tests_properties(soak_determinism_faults PROPERTIES TIMEOUT 900 LABELS soak
+                       FIXTURES_REQUIRED keystore ENVIRONMENT "${DIVE_TEST_SECURITY_ENV}")
 endif()
