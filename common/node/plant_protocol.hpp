@@ -124,15 +124,21 @@ class StepArbiter {
   // The step's command once the watchdog's verdict (and, if it defers, the autopilot's answer) is in.
   [[nodiscard]] const Offer* decided() const {
     if (override_) return &*override_;
-    if (standby_ && autopilot_) return &*autopilot_;
+    if ((standby_ || !watchdog_present_) && autopilot_) return &*autopilot_;
     return nullptr;
   }
+  // No watchdog writer matched (one killed, its participant's lease ended): the autopilot's answer alone
+  // decides, as it would fly without a watchdog. Changed only while a step is held (the soak runner waits
+  // for the plant to report it), so every run makes the same choice at the same step.
+  void set_watchdog_present(bool present) { watchdog_present_ = present; }
+  [[nodiscard]] bool watchdog_present() const { return watchdog_present_; }
   [[nodiscard]] std::uint64_t step() const { return step_; }
 
  private:
   std::uint64_t step_ = 0;
   std::optional<Offer> autopilot_, override_;
   bool standby_ = false;
+  bool watchdog_present_ = true;
 };
 
 }  // namespace dive::node

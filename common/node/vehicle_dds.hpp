@@ -4,6 +4,7 @@
 // topics, each under its standard name and profile (dds/dive_topics.hpp). Readers and writers made
 // through it get the topic's standard profile unless a role's profile is named (command_backup, ...).
 // Declare it before the readers and writers made from it: they are then deleted first.
+#include <algorithm>
 #include <string>
 
 #include "dds/dive_topics.hpp"
@@ -23,6 +24,15 @@ struct VehicleDds {
   template <dds::FlatSample T>
   [[nodiscard]] dds::Writer<T> writer(const dds::Topic<T>& topic) const {
     return dds::Writer<T>(participant, topic, dds::profile_for<T>(qos));
+  }
+  // A reader as deep as the topic's writer history (writer_depth): it keeps every sample a writer still
+  // holds for it. Sequenced lockstep gives the autopilot this state reader, so that one paused and
+  // continued catches up on the same states in every run instead of on whichever 16 it happened to hold.
+  template <dds::FlatSample T>
+  [[nodiscard]] dds::Reader<T> deep_reader(const dds::Topic<T>& topic) const {
+    auto profile = dds::profile_for<T>(qos);
+    profile.history_depth = std::max(profile.history_depth, profile.writer_history_depth);
+    return dds::Reader<T>(participant, topic, profile);
   }
   // A writer with the qos.yaml profile of its role instead of the topic's (e.g. "command_override").
   template <dds::FlatSample T>

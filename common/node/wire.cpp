@@ -270,6 +270,25 @@ CommandWriterGate::Verdict CommandWriterGate::judge(std::uint64_t publication_ha
   return {allowed, first, it->second};
 }
 
+std::size_t CommandWriterGate::matched_with(const std::set<std::int32_t>& strengths) {
+  std::vector<dds_instance_handle_t> handles(64);
+  dds_return_t n = dds_get_matched_publications(reader_, handles.data(), handles.size());
+  if (n > static_cast<dds_return_t>(handles.size())) {
+    handles.resize(static_cast<std::size_t>(n));
+    n = dds_get_matched_publications(reader_, handles.data(), handles.size());
+  }
+  if (n < 0) return 0;
+  handles.resize(std::min(handles.size(), static_cast<std::size_t>(n)));
+  const std::lock_guard lock(mutex_);
+  std::size_t count = 0;
+  for (const auto handle : handles) {
+    remember(handle);
+    const auto it = strengths_.find(handle);
+    if (it != strengths_.end() && strengths.count(it->second) != 0) ++count;
+  }
+  return count;
+}
+
 std::uint64_t CommandWriterGate::refused_writers() const {
   const std::lock_guard lock(mutex_);
   return refused_writers_;

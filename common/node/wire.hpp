@@ -108,6 +108,9 @@ class CommandWriterGate {
     std::optional<std::int32_t> strength; // as offered; nullopt if it could not be read
   };
   Verdict judge(std::uint64_t publication_handle);
+  // Writers matched now whose offered strength is one of `strengths` (a participant killed stays
+  // matched until its lease ends).
+  [[nodiscard]] std::size_t matched_with(const std::set<std::int32_t>& strengths);
   [[nodiscard]] std::uint64_t refused_writers() const;
 
  private:

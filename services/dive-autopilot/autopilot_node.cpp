@@ -8,6 +8,7 @@
 #include "dds/error.hpp"
 #include "dds/strings.hpp"
 #include "model/units.hpp"
+#include "node/wire.hpp"
 #include "sim/closed_loop.hpp"
 
 namespace dive::autopilot {
@@ -31,7 +32,7 @@ AutopilotNode::AutopilotNode(const node::CommonOptions& common, const std::strin
     : common_(common),
       dds_(common),
       mode_reader_(dds_.reader(dds_.event)),
-      state_reader_(dds_.reader(dds_.state)),
+      state_reader_(node::sequenced_lockstep(dds_.qos) ? dds_.deep_reader(dds_.state) : dds_.reader(dds_.state)),
       reference_reader_(dds_.reader(dds_.reference)),
       command_writer_(dds_.writer(dds_.command)),
       status_writer_(dds_.writer(dds_.status)),

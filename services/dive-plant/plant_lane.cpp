@@ -128,6 +128,10 @@ bool PlantLane::offer_command(const dive_HydroplaneCommand& c, Arbiter::Role rol
     ++not_awaited_;
     return false;
   }
+  return apply_decision(monotonic_s, stamp_ns);
+}
+
+bool PlantLane::apply_decision(double monotonic_s, std::int64_t stamp_ns) {
   const auto* decided = arbiter_.decided();
   if (decided == nullptr) return false;
   command_ = decided->planes;
@@ -136,6 +140,23 @@ bool PlantLane::offer_command(const dive_HydroplaneCommand& c, Arbiter::Role rol
   if (timeout_.on_command(monotonic_s)) spdlog::info("{}commands from '{}' resumed", log_prefix_, decided->source);
   lockstep_gate_.on_command(arbiter_.step());
   return changed;
+}
+
+bool PlantLane::set_watchdog_writers(std::uint32_t writers, double monotonic_s, std::int64_t stamp_ns) {
+  const bool changed_count = status_.watchdog_writers != writers;
+  status_.watchdog_writers = writers;
+  // Before the first watchdog is matched the plant waits for it (a run starts with one); only one that
+  // was there and is gone leaves the planes to the autopilot.
+  seen_watchdog_ = seen_watchdog_ || writers > 0;
+  const bool present = writers > 0 || !seen_watchdog_;
+  if (present == arbiter_.watchdog_present()) return changed_count;
+  arbiter_.set_watchdog_present(present);
+  spdlog::warn("{}{} at step {}", log_prefix_,
+               present ? "a watchdog is matched again: its verdict sets the planes"
+                       : "no watchdog command writer matched: the autopilot's answers alone set the planes",
+               world_.steps());
+  apply_decision(monotonic_s, stamp_ns);
+  return true;
 }
 
 // Compared in place: no string is built for the steady state (the same source every step).

@@ -77,6 +77,9 @@ class PlantLane {
   [[nodiscard]] bool sequenced() const { return sequenced_; }
   // A hold point: reported in the status (PlantStatus.holding).
   void set_holding(bool holding) { status_.holding = holding; }
+  // Sequenced lockstep: how many watchdog command writers are matched (0: the autopilot's answer alone
+  // decides). Returns true when that changed whether a watchdog is there (the caller publishes the status).
+  bool set_watchdog_writers(std::uint32_t writers, double monotonic_s, std::int64_t stamp_ns);
   // Realtime: no valid command for command_timeout_s -> safe angles.
   void apply_timeout(double monotonic_s);
 
@@ -91,6 +94,7 @@ class PlantLane {
  private:
   [[nodiscard]] double sim_time_s() const { return static_cast<double>(world_.steps()) * dt_s_; }
   bool track_source(std::string_view source, std::int64_t stamp_ns);
+  bool apply_decision(double monotonic_s, std::int64_t stamp_ns);  // sequenced: the arbiter's choice, once made
 
   std::string vehicle_id_, log_prefix_;
   double dt_s_;
@@ -99,6 +103,7 @@ class PlantLane {
   model::PlaneAngles safe_, command_;
   bool lockstep_, sequenced_;
   Arbiter arbiter_;
+  bool seen_watchdog_ = false;
   node::LockstepGate lockstep_gate_;
   node::CommandTimeout timeout_;
   node::CommandSourceTracker source_;

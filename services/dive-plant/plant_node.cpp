@@ -66,6 +66,7 @@ PlantNode::PlantNode(const node::CommonOptions& common, const sim::SimConfig& si
   for (const auto& [name, role] : {std::pair{"command", Role::Autopilot}, {"command_backup", Role::Standby},
                                    {"command_override", Role::Override}})
     roles_[qos_.at(name).ownership_strength] = role;
+  watchdog_strengths_ = {qos_.at("command_backup").ownership_strength, qos_.at("command_override").ownership_strength};
   waitset_.attach(command_ready_);
   if (sequenced_) spdlog::info("dive-plant: sequenced lockstep (shared command ownership): each step's planes by role");
   if (!holds_.empty()) spdlog::info("dive-plant: {} hold points (release: SIGUSR1)", holds_.steps().size());
@@ -232,6 +233,7 @@ void PlantNode::run_lockstep(std::uint64_t max_steps) {
       if (lane.lockstep_answered() && !held(lane)) {
         advance_lockstep(lane, max_steps);
       } else if (now - lane.last_sent() >= resend) {
+        if (sequenced_) poll_watchdog(lane);
         send(lane, lane.resent_state(dds::wall_clock_ns(), now));
       }
       wake = std::min(wake, lane.last_sent() + resend);
@@ -240,6 +242,13 @@ void PlantNode::run_lockstep(std::uint64_t max_steps) {
     if (all_done(max_steps)) break;
     waitset_.wait(std::chrono::duration_cast<dds::Duration>(std::max(wake - Clock::now(), Clock::duration::zero())));
   }
+}
+
+// Sequenced lockstep: whether a watchdog is matched, asked while a step waits or is held (a watchdog
+// killed at a hold point is unmatched when its participant's lease ends; the runner waits for that).
+void PlantNode::poll_watchdog(PlantLane& lane) {
+  const auto writers = static_cast<std::uint32_t>(gate_.matched_with(watchdog_strengths_));
+  if (lane.set_watchdog_writers(writers, monotonic_s(), dds::wall_clock_ns())) publish_status(lane);
 }
 
 bool PlantNode::held(PlantLane& lane) {

@@ -27,6 +27,7 @@
 #include <chrono>
 #include <cstdint>
 #include <map>
+#include <set>
 #include <optional>
 #include <string>
 #include <utility>
@@ -69,6 +70,7 @@ class PlantNode {
   void run_lockstep(std::uint64_t max_steps);
   // Hold points: true while `lane` waits at one (its status says so), false once released or none.
   bool held(PlantLane& lane);
+  void poll_watchdog(PlantLane& lane);
   void send(PlantLane& lane, const dive_VehicleState& state);
   bool publish(PlantLane& lane);
   void advance_lockstep(PlantLane& lane, std::uint64_t max_steps);
@@ -102,6 +104,7 @@ class PlantNode {
   node::CommandWriterGate gate_;
   Clock::time_point started_ = Clock::now();
   std::map<std::int32_t, PlantLane::Arbiter::Role> roles_;  // sequenced lockstep: writer strength -> role
+  std::set<std::int32_t> watchdog_strengths_;                // the standby and override profiles' strengths
   HoldPoints holds_;
   ReleaseSignal release_;
   std::uint64_t releases_seen_ = 0;

@@ -26,7 +26,8 @@ nlohmann::json plant_status_json(const dive_PlantStatus& p, std::int64_t now_ns)
           {"previous_command_source", node::sanitized(p.previous_command_source)},
           {"command_source_changes", p.command_source_changes}, {"source_changed_ns", p.source_changed_ns},
           {"source_changed_step", p.source_changed_step}, {"commands_foreign", p.commands_foreign},
-          {"foreign_command_writers", p.foreign_command_writers}, {"holding", p.holding}};
+          {"foreign_command_writers", p.foreign_command_writers}, {"holding", p.holding},
+          {"watchdog_writers", p.watchdog_writers}};
 }
 
 

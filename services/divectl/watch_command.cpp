@@ -41,6 +41,7 @@ int watch_command(const node::CommonOptions& o, const WatchArgs& a) {
   auto next = Clock::now();
   std::string mode = "-", source = "-";
   bool plant_holding = false;
+  std::uint32_t plant_watchdog_writers = 0;
   std::optional<dive_AutopilotStatus> autopilot;
   if (!a.json)
     std::printf("%10s %10s %10s %10s %10s %10s %8s %8s\n", "sim_s", "depth_m", "pitch_deg", "rate_mps", "bow_deg",
@@ -58,6 +59,7 @@ int watch_command(const node::CommonOptions& o, const WatchArgs& a) {
       if (node::sanitized(p.vehicle_id) == o.vehicle_id) {
         source = node::sanitized(p.command_source);
         plant_holding = p.holding;
+        plant_watchdog_writers = p.watchdog_writers;
       }
     for (auto batch = autopilot_status_reader.take(kTakeBatch); !batch.empty();
          batch = autopilot_status_reader.take(kTakeBatch)) {
@@ -80,6 +82,7 @@ int watch_command(const node::CommonOptions& o, const WatchArgs& a) {
       j["mode"] = mode;
       j["command_source"] = source;
       j["plant_holding"] = plant_holding;
+      j["plant_watchdog_writers"] = plant_watchdog_writers;
       if (autopilot) {
         j["autopilot_step"] = autopilot->step;
         j["autopilot_has_mission"] = autopilot->has_mission;

@@ -134,3 +134,15 @@ TEST(StepArbiter, ALaterAnswerOfTheSameRoleReplacesTheEarlier) {
   EXPECT_EQ(a.decided()->source, "backup");
   EXPECT_DOUBLE_EQ(a.decided()->planes.stern_rad, -0.1);
 }
+
+TEST(StepArbiter, WithoutAWatchdogTheAutopilotsAnswerDecides) {
+  Arbiter a;
+  a.published(4);
+  a.offer(Role::Autopilot, 4, {0.1, 0.1}, "l1");
+  EXPECT_EQ(a.decided(), nullptr) << "a watchdog is there: its verdict is awaited";
+  a.set_watchdog_present(false);
+  ASSERT_NE(a.decided(), nullptr);
+  EXPECT_EQ(a.decided()->source, "l1");
+  a.offer(Role::Override, 4, {0.0, 0.0}, "backup");  // a restarted watchdog answers the held step
+  EXPECT_EQ(a.decided()->source, "backup");
+}

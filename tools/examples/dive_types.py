@@ -172,3 +172,4 @@ class PlantStatus(IdlStruct, typename="dive::PlantStatus"):
     commands_foreign: uint64
     foreign_command_writers: uint64
     holding: bool
+    watchdog_writers: uint32
