@@ -9,7 +9,7 @@ handed the planes to the autopilot (it starts in BACKUP for its recovery time).
 
 Actions, in the order they are done at one hold:
   ("start",)            the first state: wait until the autopilot has answered it and the watchdog holds the planes
-  ("t0",)               the profile's time zero: the vehicle must be NOMINAL
+  ("t0",)               the profile's time zero (said when the vehicle is not NOMINAL by then)
   ("fault", event)      kill / pause a process (pause for_wall_s: stopped for that wall time, then continued)
   ("heal", event)       restart a killed process, continue a paused one
   ("depth", depth_m)    a depth command, acknowledged by the autopilot
