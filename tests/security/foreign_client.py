@@ -71,7 +71,7 @@ def main():
          lambda n: OperatorRequest(a.vehicle_id, time.time_ns(), n, OperatorRequestKind.OPERATOR_RESUME, huge + n)),
         ("dive/plant_status", PlantStatus, qos(transient=True),
          lambda n: PlantStatus(a.vehicle_id, time.time_ns(), n, n, 0.0, True, 10.0, 1.0, 0, 0, 0, 0, False,
-                               0, 0, 0, 0, "l1", "", 0, 0, 0, 0, 0)),
+                               0, 0, 0, 0, "l1", "", 0, 0, 0, 0, 0, False, 0)),
     ]
     ends = []
     for name, t, q, make in topics:
