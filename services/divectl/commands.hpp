@@ -25,6 +25,9 @@ struct WatchArgs {
   bool fleet = false;
   std::vector<std::string> only_vehicles;
   double duration_s = 0.0;  // > 0: exit after this many wall seconds (--json: one final object)
+  // --autopilot: also the autopilot's step, mission and control (--json), for a runner at a hold point.
+  // Off by default: one more reader of every status sample costs the autopilot a send per step.
+  bool autopilot = false;
 };
 
 // Publishes a depth reference, waits for the autopilot's acknowledgement and, with `wait`, until settled.

@@ -1,7 +1,7 @@
 // divectl: the operator's CLI. Exit codes: 0 ok/settled, 1 timed out, 2 usage or bad value,
 // 3 no autopilot discovered. Global options (--domain, --config, ...) go before or after the subcommand.
 //   divectl depth 30 [--unit ft|m] [--wait] [--timeout-s 300] [--json]
-//   divectl watch [--once] [--json] [--rate-hz N]
+//   divectl watch [--once] [--json] [--rate-hz N] [--autopilot]
 //   divectl watch --fleet [--vehicles LIST] [--duration-s S] [--json] [--rate-hz N]
 //   divectl status [--json]
 //   divectl resume
@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
   w->add_flag("--once", watch.once, "Print one sample and exit");
   w->add_flag("--json", watch.json, "JSON lines");
   w->add_option("--rate-hz", watch.rate_hz, "Print rate")->check(CLI::Range(0.01, 100.0));
+  w->add_flag("--autopilot", watch.autopilot, "--json: also the autopilot's step, mission and in_control");
   w->add_flag("--fleet", watch.fleet, "Every vehicle on the domain (or those of --vehicles), one row each");
   w->add_option("--duration-s", watch.duration_s, "--fleet: exit after this many seconds (--json: one final object)")
       ->check(CLI::PositiveNumber);

@@ -28,10 +28,14 @@ int watch_command(const node::CommonOptions& o, const WatchArgs& a) {
   auto plant_status_topic = dds::make_topic<dive_PlantStatus>(s.participant, s.qos);
   dds::Reader<dive_PlantStatus> plant_status_reader(s.participant, plant_status_topic,
                                                     dds::profile_for<dive_PlantStatus>(s.qos));
-  // The autopilot's own view (its step, mission, control), for a runner acting at a plant's hold point.
-  auto autopilot_status_topic = dds::make_topic<dive_AutopilotStatus>(s.participant, s.qos);
-  dds::Reader<dive_AutopilotStatus> autopilot_status_reader(s.participant, autopilot_status_topic,
-                                                            dds::profile_for<dive_AutopilotStatus>(s.qos));
+  // --autopilot: the autopilot's own view (its step, mission, control), for a runner acting at a plant's
+  // hold point. Only then: every matched reader of the status costs the autopilot a send per step.
+  std::optional<dds::Topic<dive_AutopilotStatus>> autopilot_status_topic;
+  std::optional<dds::Reader<dive_AutopilotStatus>> autopilot_status_reader;
+  if (a.autopilot) {
+    autopilot_status_topic.emplace(dds::make_topic<dive_AutopilotStatus>(s.participant, s.qos));
+    autopilot_status_reader.emplace(s.participant, *autopilot_status_topic, dds::profile_for<dive_AutopilotStatus>(s.qos));
+  }
   dds::WaitSet ws(s.participant);
   dds::ReadCondition ready(s.state_reader), event_ready(event_reader);
   ws.attach(ready);
@@ -61,12 +65,13 @@ int watch_command(const node::CommonOptions& o, const WatchArgs& a) {
         plant_holding = p.holding;
         plant_watchdog_writers = p.watchdog_writers;
       }
-    for (auto batch = autopilot_status_reader.take(kTakeBatch); !batch.empty();
-         batch = autopilot_status_reader.take(kTakeBatch)) {
-      for (const auto& ap : batch)
-        if (node::sanitized(ap.vehicle_id) == o.vehicle_id) autopilot = ap;
-      if (batch.size() < kTakeBatch) break;
-    }
+    if (autopilot_status_reader)
+      for (auto batch = autopilot_status_reader->take(kTakeBatch); !batch.empty();
+           batch = autopilot_status_reader->take(kTakeBatch)) {
+        for (const auto& ap : batch)
+          if (node::sanitized(ap.vehicle_id) == o.vehicle_id) autopilot = ap;
+        if (batch.size() < kTakeBatch) break;
+      }
     // The topic carries every vehicle of the domain: the newest state of this one.
     std::optional<dive_VehicleState> latest;
     for (auto batch = s.state_reader.take(kTakeBatch); !batch.empty(); batch = s.state_reader.take(kTakeBatch)) {

@@ -254,7 +254,8 @@ class Vehicle(Services):
     keep_samples=False keeps only the latest one (hour-long soaks)."""
 
     def __init__(self, bin_dir, config, plant_args=(), domain=None, multiplier=5, mode="realtime",
-                 recorder_dir=None, log_dir=None, watch_rate_hz=100, keep_samples=True, loopback=False, extra_env=None):
+                 recorder_dir=None, log_dir=None, watch_rate_hz=100, keep_samples=True, loopback=False, extra_env=None,
+                 watch_autopilot=False):
         env = service_env(config, domain, loopback)
         env.update(extra_env or {})
         super().__init__(bin_dir, env, log_dir)
@@ -270,7 +271,8 @@ class Vehicle(Services):
             self.start("dive-plant", self.plant_args)
             self.start("dive-autopilot")
             self.start("dive-watchdog")
-            self.watch = subprocess.Popen([self.exe("divectl"), "watch", "--json", "--rate-hz", str(watch_rate_hz)],
+            self.watch = subprocess.Popen([self.exe("divectl"), "watch", "--json", "--rate-hz", str(watch_rate_hz),
+                                           *(["--autopilot"] if watch_autopilot else [])],
                                           env=self.env, stdout=subprocess.PIPE, text=True)
         except BaseException:
             self.kill_all()
