@@ -37,12 +37,15 @@ def credentials_problem(env):
             "export DIVE_KEYSTORE=DIR (or DIVE_INSECURE=1 to run unsecured)")
 
 
-def service_env(config, domain=None, loopback=False, base=None):
+def service_env(config, domain=None, loopback=True, base=None):
     """Environment of every process of one vehicle: its DDS domain, its config directory and the shipped
-    Cyclone configuration; loopback pins Cyclone to `lo` (no test traffic leaves the host)."""
+    Cyclone configuration; loopback (the default) pins Cyclone to `lo` unless the caller's environment
+    names an interface itself. Unpinned, Cyclone picks eth0 and sends every sample by multicast: traffic
+    off the host, and each participant receives every packet of the domain (a 600 s calm soak took
+    19.7 s of wall time that way against 13.2 s on lo, 2026-12-17)."""
     env = dict(os.environ if base is None else base, DIVE_DOMAIN=str(domain if domain is not None else claim_domain()),
                DIVE_CONFIG=config, CYCLONEDDS_URI="file://" + os.path.join(config, "cyclonedds.xml"))
-    if loopback:
+    if loopback and not env.get("DIVE_DDS_INTERFACE"):
         env.update(DIVE_DDS_AUTODETERMINE="false", DIVE_DDS_INTERFACE="lo")
     return env
 
@@ -254,7 +257,7 @@ class Vehicle(Services):
     keep_samples=False keeps only the latest one (hour-long soaks)."""
 
     def __init__(self, bin_dir, config, plant_args=(), domain=None, multiplier=5, mode="realtime",
-                 recorder_dir=None, log_dir=None, watch_rate_hz=100, keep_samples=True, loopback=False, extra_env=None,
+                 recorder_dir=None, log_dir=None, watch_rate_hz=100, keep_samples=True, loopback=True, extra_env=None,
                  watch_autopilot=False):
         env = service_env(config, domain, loopback)
         env.update(extra_env or {})
