@@ -58,7 +58,8 @@ dds_return_t ReaderBase::try_fetch(bool take, void** samples, std::vector<Sample
   if (max > std::numeric_limits<std::uint32_t>::max()) {
     max = std::numeric_limits<std::uint32_t>::max();
   }
-  std::vector<dds_sample_info_t> raw(max);
+  thread_local std::vector<dds_sample_info_t> raw;  // dds_take fills the first n; no need to clear
+  if (raw.size() < max) raw.resize(max);
   const auto maxs = static_cast<std::uint32_t>(max);
   const dds_return_t n = take ? dds_take(handle(), samples, raw.data(), max, maxs)
                               : dds_read(handle(), samples, raw.data(), max, maxs);

@@ -81,17 +81,11 @@ class Reader : public ReaderBase {
   // Like take_samples(), but a dds_take error is returned (negative; `out` is then empty) instead of
   // thrown: for control loops that count the error and keep running. Returns the count otherwise.
   dds_return_t try_take_samples(std::vector<Sample<T>>& out, std::size_t max = kBatch) const {
-    std::vector<T> data(max);
-    std::vector<void*> ptrs(max);
-    for (std::size_t i = 0; i < max; ++i) {
-      ptrs[i] = &data[i];
-    }
+    auto& buf = scratch(max);
     std::vector<SampleInfo> infos;
     out.clear();
-    const dds_return_t n = try_fetch(true, ptrs.data(), infos, max);
-    for (dds_return_t i = 0; i < n; ++i) {
-      out.push_back(Sample<T>{data[static_cast<std::size_t>(i)], infos[static_cast<std::size_t>(i)]});
-    }
+    const dds_return_t n = try_fetch(true, buf.ptrs.data(), infos, max);
+    for (dds_return_t i = 0; i < n; ++i) out.push_back(Sample<T>{buf.take(static_cast<std::size_t>(i)), infos[static_cast<std::size_t>(i)]});
     return n;
   }
 
@@ -127,19 +121,36 @@ class Reader : public ReaderBase {
 
  private:
   std::vector<Sample<T>> fetch_samples(bool take, std::size_t max) const {
-    std::vector<T> data(max);  // value-initialised: DDS deserialises into these
-    std::vector<void*> ptrs(max);
-    for (std::size_t i = 0; i < max; ++i) {
-      ptrs[i] = &data[i];
-    }
+    auto& buf = scratch(max);
     std::vector<SampleInfo> infos;
-    const std::size_t n = fetch(take, ptrs.data(), infos, max);
+    const std::size_t n = fetch(take, buf.ptrs.data(), infos, max);
     std::vector<Sample<T>> out;
     out.reserve(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      out.push_back(Sample<T>{data[i], infos[i]});
-    }
+    for (std::size_t i = 0; i < n; ++i) out.push_back(Sample<T>{buf.take(i), infos[i]});
     return out;
+  }
+
+  // What dds_take/dds_read deserialise into: one buffer per thread and type, grown to the largest
+  // `max` asked and kept value-initialised between calls (take() clears the entry it hands out), so a
+  // call costs O(samples returned). A fresh zeroed buffer of `max` samples per call was most of
+  // dive-record's own CPU in a lockstep soak (6 readers, 256 each, ~3 wake-ups per step).
+  struct Scratch {
+    std::vector<T> data;
+    std::vector<void*> ptrs;
+    T take(std::size_t i) {
+      T sample = data[i];
+      data[i] = T{};
+      return sample;
+    }
+  };
+  static Scratch& scratch(std::size_t max) {
+    thread_local Scratch buf;
+    if (buf.data.size() < max) {
+      buf.data.resize(max);
+      buf.ptrs.resize(max);
+      for (std::size_t i = 0; i < max; ++i) buf.ptrs[i] = &buf.data[i];  // after the resize: it may move
+    }
+    return buf;
   }
 
   static std::vector<T> valid_only(const std::vector<Sample<T>>& samples) {
