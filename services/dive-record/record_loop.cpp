@@ -10,6 +10,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <thread>
 
 #include "dds/shutdown.hpp"
 #include "node/heartbeat.hpp"
@@ -37,10 +38,19 @@ int run_recording(const node::CommonOptions& common, const std::filesystem::path
   // Not after every drain: at lockstep speed the loop wakes for nearly every sample, and a write(2)
   // per row and topic slowed the recorder enough to lose samples to the writers' history.
   constexpr auto kFlushPeriod = std::chrono::milliseconds(200);
+  // At most one drain per kDrainPeriod: a lockstep vehicle sends ~3 samples per step at thousands of
+  // steps per second, and a wake-up and six takes per sample made the recorder the most expensive
+  // process of a soak (2026-12-17: 5.8 s of CPU for a 600 s calm soak, more than the plant). The readers
+  // keep every sample (KeepAll) and acknowledge on arrival, so a later take loses nothing and holds no
+  // writer back; at 50 Hz realtime a state still lands within 5 ms.
+  constexpr auto kDrainPeriod = std::chrono::milliseconds(5);
   auto last_flush = std::chrono::steady_clock::now();
+  auto last_drain = last_flush - kDrainPeriod;
   std::string failure;
   while (!shutdown.requested() && failure.empty()) {
     waitset.wait(std::chrono::milliseconds(200));
+    std::this_thread::sleep_until(last_drain + kDrainPeriod);
+    last_drain = std::chrono::steady_clock::now();
     std::size_t taken = 0;
     for (const auto& r : recorders) taken += r->drain();
     if (const auto now = std::chrono::steady_clock::now(); now - last_flush >= kFlushPeriod) {
