@@ -12,6 +12,7 @@ if [[ -z "${DIVE_KEYSTORE:-}" && -z "${DIVE_INSECURE:-}" ]]; then
   "$root/tools/dive-keystore" init "$ks" >/dev/null
   export DIVE_KEYSTORE="$ks"
 fi
-# --per-vehicle-up-to 0: the one-process-per-vehicle layout does not come up secured (2026-12-17: divectl's
-# participant "not allowed" by the others, exit 3; not yet investigated); docs/fleet.md has its figures.
-exec /usr/bin/python3 "$root/tools/bench-fleet.py" --scaling "$counts" --duration-s "$duration" --per-vehicle-up-to 0
+# --per-vehicle-up-to 5: secured, the one-process-per-vehicle layout came up with 1, 3 and 5 vehicles (3-15
+# processes) but not with 10 (2026-12-17: `divectl watch --fleet` exit 3, its participant "not allowed" by
+# several of the 30 others; docs/fleet.md), so only the counts up to 5 compare the two designs.
+exec /usr/bin/python3 "$root/tools/bench-fleet.py" --scaling "$counts" --duration-s "$duration" --per-vehicle-up-to 5
