@@ -49,9 +49,19 @@ std::vector<ReproducedRow> reproduce_all(const SimConfig& base, const Reproducti
     }
   }
   std::vector<ReproducedRow> out(jobs.size());
+  // Longest first (by simulated steps), so no thread is left with a long row while the others idle at
+  // the end; each result still lands in its row's slot, so the tables do not depend on the order.
+  std::vector<std::size_t> order(jobs.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  const auto steps = [&](std::size_t i) {
+    const auto& sc = jobs[i].cfg.scenario;
+    return sc.duration_s / std::min(sc.sample_time_s, jobs[i].cfg.autopilot.max_substep_s);
+  };
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return steps(a) > steps(b); });
   std::atomic<std::size_t> next{0};
   auto worker = [&] {
-    for (std::size_t i; (i = next.fetch_add(1)) < jobs.size();) {
+    for (std::size_t k; (k = next.fetch_add(1)) < jobs.size();) {
+      const std::size_t i = order[k];
       // Wall time is reported, not used: the batch simulator's speed is part of the reproduction record.
       const auto t0 = std::chrono::steady_clock::now();
       const SimResult r = run_scenario(jobs[i].cfg);
