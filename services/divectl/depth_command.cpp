@@ -43,8 +43,12 @@ int depth_command(const node::CommonOptions& o, const DepthArgs& a) {
     return kNoAutopilot;
   }
   auto status_topic = dds::make_topic<dive_AutopilotStatus>(s.participant, s.qos);
-  dds::Reader<dive_AutopilotStatus> status_reader(s.participant, status_topic,
-                                                 dds::profile_for<dive_AutopilotStatus>(s.qos));
+  // As deep as the autopilot's status writer history, for the same reason as the states below: a status
+  // reader of 32 fell behind a lockstep plant under ASan, lost the first acknowledging status and took a
+  // later one's step for the start (Ts 117.78 s against 120.30 s, CI 2026-12-17, states_missed 0).
+  auto deep_status = dds::profile_for<dive_AutopilotStatus>(s.qos);
+  deep_status.history_depth = std::max(deep_status.history_depth, deep_status.writer_history_depth);
+  dds::Reader<dive_AutopilotStatus> status_reader(s.participant, status_topic, deep_status);
   // The manoeuvre starts at the state the autopilot first answered with this request (its status's
   // step), which a lockstep plant may publish many steps before the acknowledgement reaches us: the
   // states are kept from before the request, in a reader as deep as the plant's writer history (what
@@ -72,13 +76,22 @@ int depth_command(const node::CommonOptions& o, const DepthArgs& a) {
   // Other readers (watchdog, recorder) may match first: only the autopilot's status echoing this
   // request id proves it was received, so the writer (and its transient-local copy) stays until then.
   std::optional<std::uint64_t> ack_step;
+  // Statuses lost before the acknowledging one (sequence gaps; 1 if the first status read already
+  // acknowledges: an earlier one may be missing): the start step is then a late bound, said as such.
+  std::optional<std::uint64_t> last_status_seq;
+  std::uint64_t ack_statuses_missed = 0;
   const auto ack_deadline = Clock::now() + discovery;
   while (!ack_step && Clock::now() < ack_deadline) {
     status_reader.wait_for_data(std::chrono::milliseconds(100));
     keep_states();
     for (const auto& st : status_reader.take(256)) {
       if (node::sanitized(st.vehicle_id) != o.vehicle_id) continue;
-      if (st.reference_request_id == ref.request_id && !ack_step) ack_step = st.step;
+      if (st.reference_request_id == ref.request_id && !ack_step) {
+        ack_step = st.step;
+        if (!last_status_seq) ack_statuses_missed = 1;
+        else if (st.seq > *last_status_seq + 1) ack_statuses_missed = st.seq - *last_status_seq - 1;
+      }
+      if (!ack_step) last_status_seq = st.seq;
       if (st.rejected_request_id == ref.request_id) {
         std::cerr << "divectl: the autopilot rejected the request: " << node::sanitized(st.last_reject_reason) << '\n';
         return kUsage;
@@ -139,13 +152,17 @@ int depth_command(const node::CommonOptions& o, const DepthArgs& a) {
         std::cout << nlohmann::json{{"settled", true}, {"settling_time_s", m.settling_time_s},
                                     {"max_bow_deg", m.max_bow_deg}, {"max_stern_deg", m.max_stern_deg},
                                     {"max_pitch_deg", m.max_pitch_deg}, {"final_depth_m", m.final_depth_ft * node::kMPerFt},
-                                    {"target_depth_m", target_m}, {"states_missed", missed}}.dump()
+                                    {"target_depth_m", target_m}, {"states_missed", missed},
+                                    {"ack_statuses_missed", ack_statuses_missed}}.dump()
                   << '\n';
       } else {
         std::printf("settled at %.2f m after %.1f s (max bow %.3f deg, stern %.3f deg, pitch %.4f deg)\n",
                     m.final_depth_ft * node::kMPerFt, m.settling_time_s, m.max_bow_deg, m.max_stern_deg,
                     m.max_pitch_deg);
       }
+      if (ack_statuses_missed > 0)
+        std::cerr << "divectl: " << ack_statuses_missed << " autopilot statuses before the acknowledgement were not "
+                  << "received: the start may be late, the settling time is a lower bound\n";
       if (missed > 0)
         std::cerr << "divectl: " << missed << " states were not received (the reader fell behind the plant): the "
                   << "settling time and maxima are lower bounds\n";

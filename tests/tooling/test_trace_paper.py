@@ -81,3 +81,14 @@ def test_a_result_with_missed_states_is_held_as_lower_bounds():
     assert not all(row[-1] for row in paper.table3_deviations(dict(short, states_missed=0)))
     long = dict(short, settling_time_s=120.2985 * 1.01)
     assert [row[0] for row in paper.table3_deviations(long) if not row[-1]] == ["settling_time_s"]
+
+
+def test_a_result_whose_acknowledgement_may_be_late_is_held_as_a_lower_bound():
+    # divectl lost autopilot statuses before the acknowledging one: the start step may be late, which can
+    # only shorten Ts (CI 2026-12-17 under ASan: 117.78 s against 120.2985 s). Above the limit still fails.
+    late = {"settling_time_s": 117.78, "max_bow_deg": 9.6026, "max_stern_deg": 1.2460, "states_missed": 0,
+            "ack_statuses_missed": 126}
+    assert all(row[-1] for row in paper.table3_deviations(late))
+    assert not all(row[-1] for row in paper.table3_deviations(dict(late, ack_statuses_missed=0)))
+    long = dict(late, settling_time_s=120.2985 * 1.01)
+    assert [row[0] for row in paper.table3_deviations(long) if not row[-1]] == ["settling_time_s"]

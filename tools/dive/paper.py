@@ -38,9 +38,11 @@ def table3_deviations(result, depth_ft=10.0, tolerance=None):
 
     A result with states_missed > 0 (divectl's reader fell behind a lockstep plant and lost states) holds
     lower bounds: a lost state can only hide a later exit from the band or a larger peak. Each value must
-    then not exceed the paper's by more than the limit; how far below it is says nothing."""
+    then not exceed the paper's by more than the limit; how far below it is says nothing. So does one with
+    ack_statuses_missed > 0 (statuses lost before the acknowledging one: the start step may be late, which
+    only shortens Ts)."""
     paper, limits = table3(depth_ft), dict(TOLERANCE, **(tolerance or {}))
-    bounds_only = result.get("states_missed", 0) > 0
+    bounds_only = result.get("states_missed", 0) > 0 or result.get("ack_statuses_missed", 0) > 0
     out = []
     for key, limit in limits.items():
         got = result.get(key)
