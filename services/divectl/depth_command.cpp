@@ -21,6 +21,9 @@
 
 namespace dive::divectl {
 
+// States kept while waiting for the acknowledgement: 65 536 (22 min at 50 Hz, ~13 MB), not a DDS depth.
+constexpr std::size_t kStatesKeptBeforeAck = 65536;
+
 using Clock = std::chrono::steady_clock;
 using model::kDegPerRad;
 
@@ -63,7 +66,9 @@ int depth_command(const node::CommonOptions& o, const DepthArgs& a) {
       for (const auto& st : batch) {
         if (node::sanitized(st.vehicle_id) != o.vehicle_id) continue;
         since_request.push_back(st);
-        if (since_request.size() > static_cast<std::size_t>(deep_profile.history_depth)) since_request.pop_front();
+        // Bounded, but far beyond the reader's depth: until the acknowledgement is read the start step is
+        // unknown, and a lockstep plant under ASan may run more than 1024 steps past it before divectl reads it.
+        if (since_request.size() > kStatesKeptBeforeAck) since_request.pop_front();
       }
   };
   dive_DepthReference ref{};
@@ -126,9 +131,11 @@ int depth_command(const node::CommonOptions& o, const DepthArgs& a) {
     last_seq = st.seq;
     if (!t0) {
       if (st.step < *ack_step) return;  // flown before the request took effect
-      if (st.step > *ack_step)
+      if (st.step > *ack_step) {
         std::cerr << "divectl: states " << *ack_step << ".." << st.step - 1
                   << " were not received: the metrics start late\n";
+        missed += st.step - *ack_step;  // a late start only shortens Ts: the result is a bound
+      }
       t0 = st.sim_time_s;
     }
     if (st.sim_time_s < now_sim) return;  // a republished step
