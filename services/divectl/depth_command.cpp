@@ -46,9 +46,9 @@ int depth_command(const node::CommonOptions& o, const DepthArgs& a) {
     return kNoAutopilot;
   }
   auto status_topic = dds::make_topic<dive_AutopilotStatus>(s.participant, s.qos);
-  // As deep as the autopilot's status writer history, for the same reason as the states below: a status
-  // reader of 32 fell behind a lockstep plant under ASan, lost the first acknowledging status and took a
-  // later one's step for the start (Ts 117.78 s against 120.30 s, CI 2026-12-17, states_missed 0).
+  // As deep as the autopilot's status writer history, as the states below: a reader of 32 that falls
+  // behind a lockstep plant could lose the first acknowledging status (gaps counted in ack_statuses_missed).
+  // The CI failure of 2026-12-17 (Ts 117.78 s) was the state queue below, not this reader.
   auto deep_status = dds::profile_for<dive_AutopilotStatus>(s.qos);
   deep_status.history_depth = std::max(deep_status.history_depth, deep_status.writer_history_depth);
   dds::Reader<dive_AutopilotStatus> status_reader(s.participant, status_topic, deep_status);
