@@ -59,7 +59,7 @@ DepthAutopilot::Output DepthAutopilot::update(const Sample& sample) {
     generator_.step(*target_ft_, tick.dt_s);
   }
   last_x_ = x;
-  const Vector2 command_deg = law_.status().command_deg;
+  const Vector2 command_deg = law_.command_deg();
   return {tick, command_deg, planes_from_deg(command_deg), reference_ft};
 }
 

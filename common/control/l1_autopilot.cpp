@@ -224,8 +224,15 @@ Vector2 L1Autopilot::update(const Vector4& state_abs, const Vector2& reference_a
 }
 
 void L1Autopilot::fill_status(const Vector4& x) {
+  status_.command_unsaturated_deg = z_.uc;
+  status_.command_deg = saturate(z_.uc);
+  status_x_ = x;
+  status_stale_ = true;
+}
+
+void L1Autopilot::complete_status() const {
   status_.predicted_state = z_.x_hat;
-  status_.prediction_error_norm = (z_.x_hat - x).norm();
+  status_.prediction_error_norm = (z_.x_hat - status_x_).norm();
   status_.omega_hat = z_.omega;
   status_.mu_hat = z_.mu;
   status_.sigma_hat = z_.sigma;
@@ -234,12 +241,11 @@ void L1Autopilot::fill_status(const Vector4& x) {
     status_.at_bound[2 + i] = at_bound(z_.mu(i), params_.mu_bounds);
     status_.at_bound[4 + i] = at_bound(z_.sigma(i), params_.sigma_bounds);
   }
-  status_.command_unsaturated_deg = z_.uc;
-  status_.command_deg = saturate(z_.uc);
   status_.bow_saturated = std::abs(z_.uc(0)) >= params_.plane_limit_deg;
   status_.stern_saturated = std::abs(z_.uc(1)) >= params_.plane_limit_deg;
   status_.finite = z_.x_hat.allFinite() && z_.omega.allFinite() && z_.mu.allFinite() &&
                    z_.sigma.allFinite() && z_.uc.allFinite();
+  status_stale_ = false;
 }
 
 }  // namespace dive::control

@@ -76,7 +76,13 @@ class L1Autopilot {
   void move_depth_origin(double origin_ft, const Vector4& state);
   [[nodiscard]] double depth_origin_ft() const { return origin_ft_; }
 
-  [[nodiscard]] const L1Status& status() const { return status_; }
+  // The status is completed when asked for (the batch simulator asks only for the command each step:
+  // the estimates, bound flags and norms cost 7 % of a closed-loop step). Valid until the next update.
+  [[nodiscard]] const L1Status& status() const {
+    if (status_stale_) complete_status();
+    return status_;
+  }
+  [[nodiscard]] const Vector2& command_deg() const { return status_.command_deg; }
   [[nodiscard]] const Eigen::Matrix4d& lyapunov_p() const { return p_; }
   [[nodiscard]] const Eigen::Matrix4d& reference_model() const { return am_; }
   [[nodiscard]] const Eigen::Matrix2d& reference_gain() const { return kg_; }
@@ -101,7 +107,9 @@ class L1Autopilot {
   void derivative(const Flat& z, const Held& held, Flat& d) const;
   void substep(Flat& z, const Held& held, double h) const;
   void clamp_estimates(LawState& z) const;
+  // Sets the command part of the status now and leaves the rest to complete_status, for measurement x.
   void fill_status(const Vector4& x);
+  void complete_status() const;
   [[nodiscard]] Vector2 saturate(const Vector2& u) const;
 
   L1Params params_;
@@ -119,7 +127,9 @@ class L1Autopilot {
   Eigen::Array2d lower_[3], upper_[3];  // omega, mu, sigma
   Bound bounds_[3];                     // omega, mu, sigma
   LawState z_{};
-  L1Status status_{};
+  mutable L1Status status_{};
+  mutable bool status_stale_ = false;
+  Vector4 status_x_ = Vector4::Zero();  // the measurement of the last update, for prediction_error_norm
   double origin_ft_ = 0.0;  // the law's coordinates are (h - origin, theta, h', Q)
 };
 

@@ -113,3 +113,32 @@ TEST(L1Params, ValidateNamesTheProblem) {
   p.omega_bounds.lower = 0.0;
   EXPECT_NE(p.validate().find("omega"), std::string::npos);
 }
+
+TEST(L1Autopilot, StatusReadOnlyAtTheEndEqualsStatusReadEveryUpdate) {
+  // The status is completed when read: one autopilot read after every update, its twin only at the end,
+  // must agree on every field, and the prediction error must be of the last measurement.
+  L1Autopilot every(L1Params{}, paper_like_b0m()), at_end(L1Params{}, paper_like_b0m());
+  every.reset(Vector4::Zero());
+  at_end.reset(Vector4::Zero());
+  Vector4 x = Vector4::Zero();
+  for (int k = 0; k < 500; ++k) {
+    x = Vector4(0.01 * k, -0.002 * k, 0.1, 0.01);
+    every.update(x, Vector2(20.0, 0.0), 0.01);
+    ASSERT_TRUE(every.status().finite);
+    at_end.update(x, Vector2(20.0, 0.0), 0.01);
+  }
+  const auto& a = every.status();
+  const auto& b = at_end.status();
+  EXPECT_EQ(a.predicted_state, b.predicted_state);
+  EXPECT_EQ(a.prediction_error_norm, b.prediction_error_norm);
+  EXPECT_DOUBLE_EQ(b.prediction_error_norm, (b.predicted_state - x).norm());
+  EXPECT_GT(b.prediction_error_norm, 0.0);
+  EXPECT_EQ(a.omega_hat, b.omega_hat);
+  EXPECT_EQ(a.mu_hat, b.mu_hat);
+  EXPECT_EQ(a.sigma_hat, b.sigma_hat);
+  EXPECT_EQ(a.at_bound, b.at_bound);
+  EXPECT_EQ(a.command_deg, b.command_deg);
+  EXPECT_EQ(a.bow_saturated, b.bow_saturated);
+  EXPECT_EQ(a.stern_saturated, b.stern_saturated);
+  EXPECT_EQ(at_end.command_deg(), b.command_deg);
+}
