@@ -22,6 +22,11 @@ add_library(dive_core
 )
 target_include_directories(dive_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dive_core PUBLIC Eigen3::Eigen)
+# The batch step at -O3 (issue 12): 290 -> 259 ns CPU per closed-loop step on this 2 vCPU VM, bit-identical
+# results (GCC's -O3 adds unrolling, inlining and vectorisation, never reassociation or contraction beyond
+# -O2's; checked: dive-sim run --json/--csv equal on 9 cases, reproduce tables equal). Optimised builds only:
+# the asan preset keeps its -O1.
+target_compile_options(dive_core PRIVATE $<$<CONFIG:Release,RelWithDebInfo>:-O3>)
 
 add_library(dive_config
   config/param_reader.cpp
@@ -53,3 +58,4 @@ if(TARGET dive_dds)
   add_dependencies(dive_node dive_build_info)
   target_link_libraries(dive_node PUBLIC dive_core dive_config dive_paths dive_dds spdlog::spdlog CLI11::CLI11)
 endif()
+
