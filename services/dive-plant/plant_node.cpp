@@ -57,6 +57,7 @@ PlantNode::PlantNode(const node::CommonOptions& common, const sim::SimConfig& si
       waitset_(link_.participant),
       command_ready_(link_.command_reader),
       shutdown_(waitset_),
+      lockstep_done_(link_.participant),
       gate_(link_.command_reader.handle(), node::command_writer_strengths(qos_)),
       holds_(hold_at_s, 1.0 / svc.rate_hz) {
   using Role = PlantLane::Arbiter::Role;
@@ -218,30 +219,85 @@ void PlantNode::log_overrun(Clock::time_point woke, Clock::duration late, Clock:
                  1e3 / svc_.rate_hz / svc_.time_multiplier, ms(last_tick), ms(slept));
 }
 
-// Lockstep: each lane advances as soon as the command answering its published step arrived; a lane
-// still waiting republishes its state every lockstep_resend_s (late joiners).
+PlantNode::~PlantNode() { set_command_listener(false); }
+
+void PlantNode::on_command_available(dds_entity_t /*reader*/, void* self) {
+  auto* node = static_cast<PlantNode*>(self);
+  try {
+    const std::lock_guard lock(node->lanes_mutex_);
+    node->advance_answered_locked();
+    if (node->all_done(node->max_steps_)) node->lockstep_done_.set(true);
+  } catch (const std::exception& e) {  // never into Cyclone's thread; the main thread's pass retries
+    spdlog::error("dive-plant: command listener: {}", e.what());
+  }
+}
+
+// Adds (or removes) data_available to the command reader's listener, keeping the writer gate's
+// subscription_matched callback (node::CommandWriterGate) with its own argument.
+void PlantNode::set_command_listener(bool on) {
+  if (on == listener_set_) return;
+  dds_listener_t* listener = dds_create_listener(nullptr);
+  if (listener == nullptr) {
+    if (on) throw std::runtime_error("dds_create_listener failed");
+    return;
+  }
+  const dds_entity_t reader = link_.command_reader.handle();
+  dds_return_t rc = dds_get_listener(reader, listener);
+  if (rc == DDS_RETCODE_OK)
+    rc = dds_lset_data_available_arg(listener, on ? &PlantNode::on_command_available : nullptr, this, true);
+  // Removing waits for a callback in progress; none runs after it.
+  if (rc == DDS_RETCODE_OK) rc = dds_set_listener(reader, listener);
+  dds_delete_listener(listener);
+  if (on) dds::check(rc, "dds_set_listener", link_.command_reader.topic_name());
+  else if (rc != DDS_RETCODE_OK) spdlog::warn("dive-plant: removing the command listener: {}", dds_strretcode(rc));
+  listener_set_ = on;
+}
+
+void PlantNode::advance_answered_locked() {
+  if (all_done(max_steps_)) return;  // the last state's answer is not taken, as before the listener
+  take_commands();
+  for (auto& lane : lanes_) {
+    if (max_steps_ > 0 && lane.steps() >= max_steps_) continue;
+    if (lane.lockstep_answered() && !held(lane)) advance_lockstep(lane, max_steps_);
+  }
+}
+
+// Lockstep: each lane advances as soon as the command answering its published step arrived (on the
+// listener, or here for what it could not see); a lane still waiting republishes its state every
+// lockstep_resend_s (late joiners), and a held lane is released here (SIGUSR1 is counted, not signalled).
 void PlantNode::run_lockstep(std::uint64_t max_steps) {
   const auto resend = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(svc_.lockstep_resend_s));
-  for (auto& lane : lanes_)
-    if (!publish(lane)) advance_lockstep(lane, max_steps);
-  while (!shutdown_.requested() && !all_done(max_steps)) {
-    take_commands();
-    auto now = Clock::now();
-    auto wake = now + resend;
-    for (auto& lane : lanes_) {
-      if (max_steps > 0 && lane.steps() >= max_steps) continue;
-      if (lane.lockstep_answered() && !held(lane)) {
-        advance_lockstep(lane, max_steps);
-      } else if (now - lane.last_sent() >= resend) {
-        if (sequenced_) poll_watchdog(lane);
-        send(lane, lane.resent_state(dds::wall_clock_ns(), now));
+  {
+    const std::lock_guard lock(lanes_mutex_);
+    max_steps_ = max_steps;
+    for (auto& lane : lanes_)
+      if (!publish(lane)) advance_lockstep(lane, max_steps);
+  }
+  waitset_.detach(command_ready_);
+  waitset_.attach(lockstep_done_);
+  set_command_listener(true);
+  while (!shutdown_.requested()) {
+    Clock::time_point wake;
+    {
+      const std::lock_guard lock(lanes_mutex_);
+      advance_answered_locked();
+      const auto now = Clock::now();
+      wake = now + resend;
+      for (auto& lane : lanes_) {
+        if (max_steps > 0 && lane.steps() >= max_steps) continue;
+        // Still answered after the pass above: held at a hold point, republishing as while unanswered.
+        if (now - lane.last_sent() >= resend) {
+          if (sequenced_) poll_watchdog(lane);
+          send(lane, lane.resent_state(dds::wall_clock_ns(), now));
+        }
+        wake = std::min(wake, lane.last_sent() + resend);
       }
-      wake = std::min(wake, lane.last_sent() + resend);
+      statuses_due();
+      if (all_done(max_steps)) break;
     }
-    statuses_due();
-    if (all_done(max_steps)) break;
     waitset_.wait(std::chrono::duration_cast<dds::Duration>(std::max(wake - Clock::now(), Clock::duration::zero())));
   }
+  set_command_listener(false);
 }
 
 // Sequenced lockstep: whether a watchdog is matched, asked while a step waits or is held (a watchdog

@@ -18,6 +18,12 @@
 //   the planes of each step are picked by writer role (PlantLane::offer_command), not by arrival. Hold
 //   points (--hold-at-s, one vehicle, lockstep): the plant stops after the state of that step is answered,
 //   says so in its status, republishes the state and waits for SIGUSR1 (hold_points.hpp).
+// - Threads in lockstep (issue 12's latency path): a lane advances on Cyclone's receive thread, from the
+//   command reader's on_data_available listener, as the autopilot answers its states: the hand-over to
+//   the main thread cost ~4.8 futex calls and two context switches per step (strace, 20 000 steps). The
+//   main thread keeps the rest (resends for late joiners, hold releases, statuses, the commands a
+//   listener cannot see: those already queued when it was set), every lane touch under lanes_mutex_, and
+//   waits on the shutdown guard and a guard the listener sets when every lane reached --max-steps.
 // - PlantStatus (counters, who commands the planes and since when) goes out per lane every
 //   status_period_s of wall time and at once on every command-source change. The loop never dies of a
 //   DDS error: a failed write is counted, reported in PlantStatus and a rate-limited log line, and the
@@ -27,6 +33,7 @@
 #include <chrono>
 #include <cstdint>
 #include <map>
+#include <mutex>
 #include <set>
 #include <optional>
 #include <string>
@@ -61,6 +68,9 @@ class PlantNode {
             const config::EnvironmentConfig& environment, const std::vector<double>& hold_at_s = {});
   // Runs until SIGINT/SIGTERM, or until every lane made max_steps steps (0 = no limit).
   void run(std::uint64_t max_steps);
+  ~PlantNode();
+  PlantNode(const PlantNode&) = delete;
+  PlantNode& operator=(const PlantNode&) = delete;
 
  private:
   using Clock = PlantLane::Clock;
@@ -68,6 +78,10 @@ class PlantNode {
   void log_overrun(Clock::time_point woke, Clock::duration late, Clock::duration last_tick,
                    Clock::duration slept) const;
   void run_lockstep(std::uint64_t max_steps);
+  // Lockstep, under lanes_mutex_: takes the commands and advances every answered lane not held.
+  void advance_answered_locked();
+  static void on_command_available(dds_entity_t reader, void* self);
+  void set_command_listener(bool on);
   // Hold points: true while `lane` waits at one (its status says so), false once released or none.
   bool held(PlantLane& lane);
   void poll_watchdog(PlantLane& lane);
@@ -82,6 +96,11 @@ class PlantNode {
   [[nodiscard]] bool all_done(std::uint64_t max_steps) const;
   [[nodiscard]] double monotonic_s() const;
 
+  // Lockstep: the listener and the main thread both step lanes (see the header comment). Declared first:
+  // destroyed last, after the destructor removed the listener.
+  std::mutex lanes_mutex_;
+  bool listener_set_ = false;
+  std::uint64_t max_steps_ = 0;  // run()'s, for the listener
   const node::CommonOptions& common_;
   node::PlantServiceParams svc_;
   bool lockstep_;
@@ -98,6 +117,7 @@ class PlantNode {
   dds::WaitSet waitset_;
   dds::ReadCondition command_ready_;
   dds::ShutdownSignal shutdown_;
+  dds::GuardCondition lockstep_done_;  // set by the listener when every lane reached max_steps_
   // Defence in depth behind the permissions: only writers offering one of the configured command
   // strengths drive the planes; the strength is read from the matched publication's QoS, never from
   // the sample (source_id is the sender's claim).
