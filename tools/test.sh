@@ -4,7 +4,9 @@
 #        tools/test.sh PRESET   one preset
 # With both, the asan build runs at the lowest priority (SCHED_IDLE, nice 19, its scheduling group at
 # nice 19) beside the default preset's tests, so it takes only the CPU the tests leave idle (most of them
-# wait on processes and wall time): about 12 minutes off the wall time of a 2-core machine.
+# wait on processes and wall time): about 12 minutes off the wall time of a 2-core machine. The asan
+# preset compiles with -g1 (line tables: sanitizer reports keep file:line): 20-27 % less compile time than
+# -g and objects a quarter to a half the size (two TUs measured, 2026-12-22), as its build ends the run.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
