@@ -226,6 +226,7 @@ void PlantNode::on_command_available(dds_entity_t /*reader*/, void* self) {
   try {
     const std::lock_guard lock(node->lanes_mutex_);
     node->advance_answered_locked();
+    node->statuses_due();  // as often as the loop before the listener checked them: each command
     if (node->all_done(node->max_steps_)) node->lockstep_done_.set(true);
   } catch (const std::exception& e) {  // never into Cyclone's thread; the main thread's pass retries
     spdlog::error("dive-plant: command listener: {}", e.what());
