@@ -88,9 +88,18 @@ tmp, t0, t1, steps, rate_hz, perf_s = sys.argv[1], float(sys.argv[2]), float(sys
 
 lat = next(json.loads(l) for l in open(f"{tmp}/latency.out") if l.startswith("{"))
 
+# ddsperf prints HALF the round trip: its pong handler records (now - ping's source timestamp) / 2
+# (process_pong in Cyclone's src/tools/ddsperf/ddsperf.c), a one-way estimate. Measured here the same way:
+# back-to-back, one ping outstanding, 'cnt' 24 314 round trips in one second with 'mean 20.494us', i.e.
+# 41.1 us per round trip. dds_loop_latency and the lockstep plant measure the whole round trip (state out,
+# command back), so the figures below are ddsperf's printed ones doubled: round trip against round trip.
+DDSPERF_PRINTS_HALF_ROUND_TRIP = 2.0
+
 def ddsperf(path):
     """Per-second ping lines: '... size 12 mean 33us min 9us 50% 33us 90% 49us 99% 80us max 1822us cnt 14948'.
-    The run's median is taken as the count-weighted median of the per-second medians."""
+    The run's median is taken as the count-weighted median of the per-second medians; every latency returned
+    is a round trip (the printed half round trip doubled); roundtrips_per_s_counted is the busiest second's
+    'cnt' (a direct count, independent of the halving)."""
     rows = []
     for line in open(path):
         m = re.search(r" size \d+ .*?50% ([\d.]+)us .*?99% ([\d.]+)us .*?cnt (\d+)", line)
@@ -105,7 +114,9 @@ def ddsperf(path):
         if acc * 2 >= total:
             p50 = v
             break
-    return {"p50_us": p50, "p99_us_median_of_seconds": statistics.median(r[1] for r in rows), "roundtrips": total}
+    k = DDSPERF_PRINTS_HALF_ROUND_TRIP
+    return {"p50_us": k * p50, "p99_us_median_of_seconds": k * statistics.median(r[1] for r in rows),
+            "printed_p50_us": p50, "roundtrips": total, "roundtrips_per_s_counted": max(c for _, _, c in rows)}
 
 perf, perf_rate = ddsperf(f"{tmp}/ddsperf.out"), ddsperf(f"{tmp}/ddsperf-rate.out")
 
@@ -132,9 +143,10 @@ print(f"{'  (min / max, us; missing steps)':<52} {lat['latency_us']['min']:>5.0f
       f"  {lat['missing']} missing")
 print(f"{'  legs p50: to autopilot (incl. law) / back (us)':<52} {lat['leg_to_autopilot_us']['p50']:>5.0f} / "
       f"{lat['leg_back_us']['p50']:<5.0f}")
-print(f"{'ddsperf roundtrip p50, back-to-back, ' + perf_s + ' s (us)':<52} {perf['p50_us']:>12.1f}")
+print(f"{'ddsperf round trip p50, back-to-back, ' + perf_s + ' s (us)':<52} {perf['p50_us']:>12.1f}")
+print(f"{'  (printed half round trip p50; busiest second, rt/s)':<52} {perf['printed_p50_us']:>5.1f} / {perf['roundtrips_per_s_counted']:<6}")
 print(f"{'ratio loop p50 / ddsperf p50':<52} {ratio:>11.2f}x  <= 1.5x     {ok(ratio <= 1.5)}")
-print(f"{'ddsperf roundtrip p50 @ ' + rate_hz + ' Hz waitset (us), context':<52} {perf_rate['p50_us']:>12.1f}")
+print(f"{'ddsperf round trip p50 @ ' + rate_hz + ' Hz waitset (us), context':<52} {perf_rate['p50_us']:>12.1f}")
 print(f"{'ratio loop p50 / ddsperf p50 @ ' + rate_hz + ' Hz, context':<52} {ratio_rate:>11.2f}x")
 print(f"{'lockstep throughput, wall start->exit (steps/s)':<52} {lockstep['steps_per_s']:>12}  >= 5000     "
       f"{ok(lockstep['steps_per_s'] >= 5000)}")
