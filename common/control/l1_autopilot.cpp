@@ -87,6 +87,9 @@ void L1Autopilot::set_command(const Vector2& command_deg) {
   z_.uc = command_deg;
   status_.command_deg = saturate(command_deg);
   status_.command_unsaturated_deg = command_deg;
+  // The saturation and finiteness flags are of uc, which just changed: a status already completed
+  // since the last update would otherwise report the old command's.
+  status_stale_ = true;
 }
 
 void L1Autopilot::move_depth_origin(double origin_ft, const Vector4& state) {

@@ -142,3 +142,24 @@ TEST(L1Autopilot, StatusReadOnlyAtTheEndEqualsStatusReadEveryUpdate) {
   EXPECT_EQ(a.stern_saturated, b.stern_saturated);
   EXPECT_EQ(at_end.command_deg(), b.command_deg);
 }
+
+TEST(L1Autopilot, StatusAfterSetCommandIsOfTheCommandSet) {
+  // Bumpless transfer hands the law another controller's planes: the status read afterwards must describe
+  // those planes (saturated beyond the 30 deg limit, not finite if not finite), even when it was already
+  // read (completed) after the reset, as the services do.
+  const L1Params params;
+  L1Autopilot ap(params, paper_like_b0m());
+  ap.reset(Vector4::Zero());
+  ASSERT_FALSE(ap.status().bow_saturated);
+  ASSERT_TRUE(ap.status().finite);
+  const double beyond_deg = params.plane_limit_deg + 5.0;
+  ap.set_command(Vector2(beyond_deg, -beyond_deg));
+  EXPECT_TRUE(ap.status().bow_saturated);
+  EXPECT_TRUE(ap.status().stern_saturated);
+  EXPECT_EQ(ap.status().command_deg, Vector2(params.plane_limit_deg, -params.plane_limit_deg));
+  ap.set_command(Vector2(0.0, 1.0));
+  EXPECT_FALSE(ap.status().bow_saturated);
+  EXPECT_FALSE(ap.status().stern_saturated);
+  ap.set_command(Vector2(std::numeric_limits<double>::quiet_NaN(), 0.0));
+  EXPECT_FALSE(ap.status().finite);
+}
