@@ -79,21 +79,16 @@ stop "$ap"
 grep -v 'multicast-capable' "$tmp/plant-lockstep.log"
 
 # Summary.
-python3 - "$tmp" "$t0" "$t1" "$STEPS" "$RATE_HZ" "$PERF_S" <<'EOF'
+PYTHONPATH="$root/tools" python3 - "$tmp" "$t0" "$t1" "$STEPS" "$RATE_HZ" "$PERF_S" <<'EOF'
 import json, re, statistics, sys
 from datetime import datetime
+
+from dive.ddsperf import round_trip_us
 
 tmp, t0, t1, steps, rate_hz, perf_s = sys.argv[1], float(sys.argv[2]), float(sys.argv[3]), int(sys.argv[4]), \
     sys.argv[5], sys.argv[6]
 
 lat = next(json.loads(l) for l in open(f"{tmp}/latency.out") if l.startswith("{"))
-
-# ddsperf prints HALF the round trip: its pong handler records (now - ping's source timestamp) / 2
-# (process_pong in Cyclone's src/tools/ddsperf/ddsperf.c), a one-way estimate. Measured here the same way:
-# back-to-back, one ping outstanding, 'cnt' 24 314 round trips in one second with 'mean 20.494us', i.e.
-# 41.1 us per round trip. dds_loop_latency and the lockstep plant measure the whole round trip (state out,
-# command back), so the figures below are ddsperf's printed ones doubled: round trip against round trip.
-DDSPERF_PRINTS_HALF_ROUND_TRIP = 2.0
 
 def ddsperf(path):
     """Per-second ping lines: '... size 12 mean 33us min 9us 50% 33us 90% 49us 99% 80us max 1822us cnt 14948'.
@@ -114,8 +109,9 @@ def ddsperf(path):
         if acc * 2 >= total:
             p50 = v
             break
-    k = DDSPERF_PRINTS_HALF_ROUND_TRIP
-    return {"p50_us": k * p50, "p99_us_median_of_seconds": k * statistics.median(r[1] for r in rows),
+    # ddsperf prints half the round trip (tools/dive/ddsperf.py): doubled, round trip against round trip.
+    return {"p50_us": round_trip_us(p50),
+            "p99_us_median_of_seconds": round_trip_us(statistics.median(r[1] for r in rows)),
             "printed_p50_us": p50, "roundtrips": total, "roundtrips_per_s_counted": max(c for _, _, c in rows)}
 
 perf, perf_rate = ddsperf(f"{tmp}/ddsperf.out"), ddsperf(f"{tmp}/ddsperf-rate.out")

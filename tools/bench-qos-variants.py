@@ -22,6 +22,7 @@ import yaml
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from dive import ROOT  # noqa: E402
+from dive.ddsperf import round_trip_us  # noqa: E402
 from dive.domain import claim_domain  # noqa: E402
 
 
@@ -85,10 +86,10 @@ def ddsperf_paced(env, domain, seconds=15):
         pong.terminate()
         pong.wait(10)
     last = [line for line in r.stdout.splitlines() if " size " in line][-1]
-    # ddsperf prints half the round trip ((now - ping stamp) / 2, see tools/bench-dds.sh): doubled here, so that
-    # it compares with dds_loop_latency's whole round trip.
-    return {"p50": 2 * float(re.search(r"50% ([0-9.]+)us", last)[1]),
-            "p99": 2 * float(re.search(r"99% ([0-9.]+)us", last)[1])}
+    # ddsperf prints half the round trip (tools/dive/ddsperf.py): doubled, so that it compares with
+    # dds_loop_latency's whole round trip.
+    return {"p50": round_trip_us(re.search(r"50% ([0-9.]+)us", last)[1]),
+            "p99": round_trip_us(re.search(r"99% ([0-9.]+)us", last)[1])}
 
 
 def main():
