@@ -162,16 +162,20 @@ void PlantNode::take_commands() {
   }
 }
 
+bool PlantNode::lane_done(const PlantLane& lane, std::uint64_t max_steps) {
+  return max_steps > 0 && lane.steps() >= max_steps;
+}
+
 bool PlantNode::all_done(std::uint64_t max_steps) const {
   if (max_steps == 0) return false;
-  return std::all_of(lanes_.begin(), lanes_.end(), [&](const PlantLane& l) { return l.steps() >= max_steps; });
+  return std::all_of(lanes_.begin(), lanes_.end(), [&](const PlantLane& l) { return lane_done(l, max_steps); });
 }
 
 // Lockstep: steps the lane once, and on until a state is published (a sample the sensor model dropped
 // awaits no answer), unless it reached max_steps.
 void PlantNode::advance_lockstep(PlantLane& lane, std::uint64_t max_steps) {
   do {
-    if (max_steps > 0 && lane.steps() >= max_steps) return;
+    if (lane_done(lane, max_steps)) return;
     lane.step();
   } while (!publish(lane));
 }
@@ -195,7 +199,7 @@ void PlantNode::run_realtime(std::uint64_t max_steps) {
     take_commands();
     const double now_s = monotonic_s();
     for (auto& lane : lanes_) {
-      if (max_steps > 0 && lane.steps() >= max_steps) continue;
+      if (lane_done(lane, max_steps)) continue;
       lane.apply_timeout(now_s);
       lane.step();
       publish(lane);
@@ -258,7 +262,7 @@ void PlantNode::advance_answered_locked() {
   if (all_done(max_steps_)) return;  // the last state's answer is not taken, as before the listener
   take_commands();
   for (auto& lane : lanes_) {
-    if (max_steps_ > 0 && lane.steps() >= max_steps_) continue;
+    if (lane_done(lane, max_steps_)) continue;
     if (lane.lockstep_answered() && !held(lane)) advance_lockstep(lane, max_steps_);
   }
 }
@@ -285,7 +289,7 @@ void PlantNode::run_lockstep(std::uint64_t max_steps) {
       const auto now = Clock::now();
       wake = now + resend;
       for (auto& lane : lanes_) {
-        if (max_steps > 0 && lane.steps() >= max_steps) continue;
+        if (lane_done(lane, max_steps)) continue;
         // Still answered after the pass above: held at a hold point, republishing as while unanswered.
         if (now - lane.last_sent() >= resend) {
           if (sequenced_) poll_watchdog(lane);

@@ -93,6 +93,8 @@ class PlantNode {
   void take_commands();
   void dispatch(const dds::Sample<dive_HydroplaneCommand>& sample);
   [[nodiscard]] PlantLane* lane_for(const dive_HydroplaneCommand& c);
+  // A lane made its max_steps (0: no limit); all_done when every lane did.
+  [[nodiscard]] static bool lane_done(const PlantLane& lane, std::uint64_t max_steps);
   [[nodiscard]] bool all_done(std::uint64_t max_steps) const;
   [[nodiscard]] double monotonic_s() const;
 
