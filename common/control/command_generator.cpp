@@ -26,17 +26,31 @@ CommandGenerator::CommandGenerator(const CommandGeneratorParams& p) {
 }
 
 double CommandGenerator::step(double target, double dt_s) {
-  const Eigen::Vector4d input(0, 0, 0, gain_ * target);
-  // Companion form written out: the shift rows and the last row in the dense product's order, without
-  // its 12 zero terms (each added an exact 0: the same result to the last bit).
-  auto f = [&](const Eigen::Vector4d& x) -> Eigen::Vector4d {
-    return {x(1), x(2), x(3), a_(3, 0) * x(0) + a_(3, 1) * x(1) + a_(3, 2) * x(2) + a_(3, 3) * x(3) + input(3)};
+  // Companion form written out on plain doubles: the shift rows, and the last row in the dense product's
+  // order without its 12 zero terms (each added an exact 0: the same result to the last bit). Not Eigen
+  // vectors built from scalars: each was stored lane by lane and reloaded as one 16-byte pair, a
+  // store-forwarding stall per stage (18 % of this function's samples).
+  const double r0 = a_(3, 0), r1 = a_(3, 1), r2 = a_(3, 2), r3 = a_(3, 3), input = gain_ * target;
+  auto jerk_rate = [&](double x0, double x1, double x2, double x3) {
+    return r0 * x0 + r1 * x1 + r2 * x2 + r3 * x3 + input;
   };
-  const Eigen::Vector4d k1 = f(state_);
-  const Eigen::Vector4d k2 = f(state_ + 0.5 * dt_s * k1);
-  const Eigen::Vector4d k3 = f(state_ + 0.5 * dt_s * k2);
-  const Eigen::Vector4d k4 = f(state_ + dt_s * k3);
-  state_ += dt_s / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+  const double x0 = state_(0), x1 = state_(1), x2 = state_(2), x3 = state_(3);
+  const double half_h = 0.5 * dt_s;
+  // k = f(x) = (x1, x2, x3, jerk_rate(x)): the first three slopes are the stage's own states.
+  const double k1_0 = x1, k1_1 = x2, k1_2 = x3, k1_3 = jerk_rate(x0, x1, x2, x3);
+  const double s2_0 = x0 + half_h * k1_0, s2_1 = x1 + half_h * k1_1, s2_2 = x2 + half_h * k1_2,
+               s2_3 = x3 + half_h * k1_3;
+  const double k2_0 = s2_1, k2_1 = s2_2, k2_2 = s2_3, k2_3 = jerk_rate(s2_0, s2_1, s2_2, s2_3);
+  const double s3_0 = x0 + half_h * k2_0, s3_1 = x1 + half_h * k2_1, s3_2 = x2 + half_h * k2_2,
+               s3_3 = x3 + half_h * k2_3;
+  const double k3_0 = s3_1, k3_1 = s3_2, k3_2 = s3_3, k3_3 = jerk_rate(s3_0, s3_1, s3_2, s3_3);
+  const double s4_0 = x0 + dt_s * k3_0, s4_1 = x1 + dt_s * k3_1, s4_2 = x2 + dt_s * k3_2, s4_3 = x3 + dt_s * k3_3;
+  const double k4_0 = s4_1, k4_1 = s4_2, k4_2 = s4_3, k4_3 = jerk_rate(s4_0, s4_1, s4_2, s4_3);
+  const double h6 = dt_s / 6.0;
+  state_(0) = x0 + h6 * (k1_0 + 2 * k2_0 + 2 * k3_0 + k4_0);
+  state_(1) = x1 + h6 * (k1_1 + 2 * k2_1 + 2 * k3_1 + k4_1);
+  state_(2) = x2 + h6 * (k1_2 + 2 * k2_2 + 2 * k3_2 + k4_2);
+  state_(3) = x3 + h6 * (k1_3 + 2 * k2_3 + 2 * k3_3 + k4_3);
   if (max_rate_per_s_ > 0.0 && std::abs(state_(1)) > max_rate_per_s_) {
     // Cruise at the limit: clamp the rate and drop the acceleration and jerk that push it further out.
     // Deceleration starts by itself once c0 (h* - hr) < c1 |hr'|, i.e. 4 zeta / w * limit before the
