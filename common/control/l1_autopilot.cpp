@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <sstream>
 
 #include "control/lyapunov.hpp"
@@ -73,7 +74,7 @@ L1Autopilot::L1Autopilot(const L1Params& p, const Eigen::Matrix2d& nominal_input
 }
 
 void L1Autopilot::reset(const Vector4& state) {
-  origin_ft_ = params_.depth_origin_span_ft > 0.0 && std::isfinite(state(0)) ? state(0) : 0.0;
+  set_origin(params_.depth_origin_span_ft > 0.0 && std::isfinite(state(0)) ? state(0) : 0.0);
   z_.x_hat = state - Vector4(origin_ft_, 0.0, 0.0, 0.0);
   z_.omega = Vector2::Constant(params_.omega_initial);
   z_.mu.setZero();
@@ -81,6 +82,12 @@ void L1Autopilot::reset(const Vector4& state) {
   z_.uc.setZero();
   status_ = L1Status{};
   fill_status(z_.x_hat);
+}
+
+void L1Autopilot::set_origin(double origin_ft) {
+  origin_ft_ = origin_ft;
+  origin_state_ = Vector4(origin_ft, 0.0, 0.0, 0.0);
+  origin_reference_ = Vector2(origin_ft, 0.0);
 }
 
 void L1Autopilot::set_command(const Vector2& command_deg) {
@@ -98,7 +105,7 @@ void L1Autopilot::move_depth_origin(double origin_ft, const Vector4& state) {
     return;
   const Vector4 x_before = state - Vector4(origin_ft_, 0.0, 0.0, 0.0);
   const Vector4 x_after = state - Vector4(origin_ft, 0.0, 0.0, 0.0);
-  origin_ft_ = origin_ft;
+  set_origin(origin_ft);
   z_.x_hat(0) -= delta_ft;
   // eta = Omega uc + mu |x| + sigma must follow Kg y_r, which moved by -Kg (delta, 0).
   const Vector2 eta_shift = -kg_ * Vector2(delta_ft, 0.0);
@@ -116,6 +123,15 @@ namespace {
 constexpr int kXHat = 0, kOmega = 4, kMu = 6, kSigma = 8, kUc = 10;  // L1Autopilot::Flat's layout
 constexpr int kLawStates = 12;
 }  // namespace
+
+// Two lanes written with one 16-byte store. The RK4 sums read the slopes back as pairs, and a pair loaded
+// from two 8-byte stores cannot be forwarded from the store buffer: it waits for both to retire (the
+// projections' lane-by-lane stores were the hottest loads of the law's RK4).
+[[gnu::always_inline]] inline void store_pair(double* to, double lane0, double lane1) {
+  using Pair = double __attribute__((vector_size(16)));
+  const Pair pair = {lane0, lane1};
+  std::memcpy(to, &pair, sizeof pair);
+}
 
 // Inlined into substep's four stages (GCC kept one out-of-line copy, reached through memory each stage).
 [[gnu::always_inline]] inline void L1Autopilot::derivative(const Flat& s, const Held& held, Flat& d) const {
@@ -148,11 +164,12 @@ constexpr int kLawStates = 12;
   const Bound &bo = bounds_[0], &bmu = bounds_[1], &bs = bounds_[2];
   Eigen::Map<A2>(d.data() + kXHat) = xh_rate;
   Eigen::Map<A2>(d.data() + kXHat + 2) = d_rate;
-  for (int i = 0; i < 2; ++i) {
-    d[kOmega + i] = gamma * project_within(om(i), f_omega(i), bo.centre, bo.half_width, bo.epsilon);
-    d[kMu + i] = gamma * project_within(mu(i), f_mu(i), bmu.centre, bmu.half_width, bmu.epsilon);
-    d[kSigma + i] = gamma * project_within(sg(i), grad(i), bs.centre, bs.half_width, bs.epsilon);
-  }
+  auto proj = [&](const A2& theta, const A2& f, const Bound& b, int i) {
+    return gamma * project_within(theta(i), f(i), b.centre, b.half_width, b.epsilon);
+  };
+  store_pair(d.data() + kOmega, proj(om, f_omega, bo, 0), proj(om, f_omega, bo, 1));
+  store_pair(d.data() + kMu, proj(mu, f_mu, bmu, 0), proj(mu, f_mu, bmu, 1));
+  store_pair(d.data() + kSigma, proj(sg, grad, bs, 0), proj(sg, grad, bs, 1));
   Eigen::Map<A2>(d.data() + kUc) = d_uc;
 }
 
@@ -195,8 +212,8 @@ Vector2 L1Autopilot::update(const Vector4& state_abs, const Vector2& reference_a
   }
   if (params_.depth_origin_span_ft > 0.0 && std::abs(state_abs(0) - origin_ft_) > params_.depth_origin_span_ft)
     move_depth_origin(state_abs(0), state_abs);
-  const Vector4 state = state_abs - Vector4(origin_ft_, 0.0, 0.0, 0.0);
-  const Vector2 reference = reference_abs - Vector2(origin_ft_, 0.0);
+  const Vector4 state = state_abs - origin_state_;
+  const Vector2 reference = reference_abs - origin_reference_;
   const int substeps = std::max(1, static_cast<int>(std::ceil(dt_s / params_.max_substep_s - 1e-9)));
   const double h = dt_s / substeps;
   Held held{};

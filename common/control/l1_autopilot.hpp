@@ -107,6 +107,7 @@ class L1Autopilot {
   void derivative(const Flat& z, const Held& held, Flat& d) const;
   void substep(Flat& z, const Held& held, double h) const;
   void clamp_estimates(LawState& z) const;
+  void set_origin(double origin_ft);
   // Sets the command part of the status now and leaves the rest to complete_status, for measurement x.
   void fill_status(const Vector4& x);
   void complete_status() const;
@@ -131,6 +132,11 @@ class L1Autopilot {
   mutable bool status_stale_ = false;
   Vector4 status_x_ = Vector4::Zero();  // the measurement of the last update, for prediction_error_norm
   double origin_ft_ = 0.0;  // the law's coordinates are (h - origin, theta, h', Q)
+  // The origin as the offsets update() subtracts, kept with origin_ft_ (set_origin): a vector built from
+  // (origin, 0, 0, 0) at each update was stored lane by lane and reloaded as 16-byte pairs, a
+  // store-forwarding stall at the head of every update.
+  Vector4 origin_state_ = Vector4::Zero();
+  Vector2 origin_reference_ = Vector2::Zero();
 };
 
 // B0 in controller units from the plant's B0 in rad: heave row per degree, pitch row in deg/s^2 per deg.
