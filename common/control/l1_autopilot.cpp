@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <sstream>
 
 #include "control/lyapunov.hpp"
+#include "model/pair_store.hpp"
 #include "model/units.hpp"
 
 namespace dive::control {
@@ -124,15 +124,6 @@ constexpr int kXHat = 0, kOmega = 4, kMu = 6, kSigma = 8, kUc = 10;  // L1Autopi
 constexpr int kLawStates = 12;
 }  // namespace
 
-// Two lanes written with one 16-byte store. The RK4 sums read the slopes back as pairs, and a pair loaded
-// from two 8-byte stores cannot be forwarded from the store buffer: it waits for both to retire (the
-// projections' lane-by-lane stores were the hottest loads of the law's RK4).
-[[gnu::always_inline]] inline void store_pair(double* to, double lane0, double lane1) {
-  using Pair = double __attribute__((vector_size(16)));
-  const Pair pair = {lane0, lane1};
-  std::memcpy(to, &pair, sizeof pair);
-}
-
 // Inlined into substep's four stages (GCC kept one out-of-line copy, reached through memory each stage).
 [[gnu::always_inline]] inline void L1Autopilot::derivative(const Flat& s, const Held& held, Flat& d) const {
   // RK4 stages may step past a bound; the law only ever sees estimates inside the set (an Omega_hat
@@ -167,6 +158,7 @@ constexpr int kLawStates = 12;
   auto proj = [&](const A2& theta, const A2& f, const Bound& b, int i) {
     return gamma * project_within(theta(i), f(i), b.centre, b.half_width, b.epsilon);
   };
+  // Stored as pairs (model/pair_store.hpp): the RK4 sums read them back two lanes at a time.
   store_pair(d.data() + kOmega, proj(om, f_omega, bo, 0), proj(om, f_omega, bo, 1));
   store_pair(d.data() + kMu, proj(mu, f_mu, bmu, 0), proj(mu, f_mu, bmu, 1));
   store_pair(d.data() + kSigma, proj(sg, grad, bs, 0), proj(sg, grad, bs, 1));

@@ -1,8 +1,11 @@
 #include "model/dive_plane_model.hpp"
 
 #include <cmath>
+#include <cstddef>
 #include <sstream>
 #include <utility>
+
+#include "model/pair_store.hpp"
 
 namespace dive::model {
 
@@ -102,11 +105,18 @@ PlantState DivePlaneModel::step_rk4(const PlantState& s, const PlaneAngles& plan
   const PlantDerivative k3 = stage(add(s, k2, 0.5 * dt_s));
   const PlantDerivative k4 = stage(add(s, k3, dt_s));
   const double h6 = dt_s / 6.0;
-  return PlantState{
-      s.heave_ftps + h6 * (k1.heave_accel + 2 * k2.heave_accel + 2 * k3.heave_accel + k4.heave_accel),
-      s.pitch_rad + h6 * (k1.pitch_rate + 2 * k2.pitch_rate + 2 * k3.pitch_rate + k4.pitch_rate),
-      s.pitch_rate_radps + h6 * (k1.pitch_accel + 2 * k2.pitch_accel + 2 * k3.pitch_accel + k4.pitch_accel),
-      s.depth_ft + h6 * (k1.depth_rate + 2 * k2.depth_rate + 2 * k3.depth_rate + k4.depth_rate)};
+  // Written as two pairs (model/pair_store.hpp): the caller copies the returned state as pairs.
+  static_assert(offsetof(PlantState, pitch_rad) == offsetof(PlantState, heave_ftps) + sizeof(double) &&
+                offsetof(PlantState, depth_ft) == offsetof(PlantState, pitch_rate_radps) + sizeof(double));
+  PlantState next;
+  auto* bytes = reinterpret_cast<unsigned char*>(&next);
+  store_pair(bytes + offsetof(PlantState, heave_ftps),
+             s.heave_ftps + h6 * (k1.heave_accel + 2 * k2.heave_accel + 2 * k3.heave_accel + k4.heave_accel),
+             s.pitch_rad + h6 * (k1.pitch_rate + 2 * k2.pitch_rate + 2 * k3.pitch_rate + k4.pitch_rate));
+  store_pair(bytes + offsetof(PlantState, pitch_rate_radps),
+             s.pitch_rate_radps + h6 * (k1.pitch_accel + 2 * k2.pitch_accel + 2 * k3.pitch_accel + k4.pitch_accel),
+             s.depth_ft + h6 * (k1.depth_rate + 2 * k2.depth_rate + 2 * k3.depth_rate + k4.depth_rate));
+  return next;
 }
 
 Eigen::Matrix3d DivePlaneModel::linearised_free_dynamics() const {
