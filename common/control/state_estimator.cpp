@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "model/sin_cos.hpp"
 #include "model/units.hpp"
 
 namespace dive::control {
@@ -18,7 +19,8 @@ const char* to_string(EstimatorKind k) {
 }
 
 Vector4 controller_state(const model::PlantState& s, double speed_ftps) {
-  const double depth_rate = s.heave_ftps * std::cos(s.pitch_rad) - speed_ftps * std::sin(s.pitch_rad);
+  const model::SinCos pitch = model::sin_cos(s.pitch_rad);
+  const double depth_rate = s.heave_ftps * pitch.cos - speed_ftps * pitch.sin;
   return {s.depth_ft, s.pitch_rad * kDegPerRad, depth_rate, s.pitch_rate_radps * kDegPerRad};
 }
 

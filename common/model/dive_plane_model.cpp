@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "model/pair_store.hpp"
+#include "model/sin_cos.hpp"
 
 namespace dive::model {
 
@@ -100,7 +101,8 @@ PlantState DivePlaneModel::step_rk4(const PlantState& s, const PlaneAngles& plan
   // stage saves 3 of the 4 calls but moves the last digits, and Table 2's h* = 90 ft stern with them:
   // 7.505 -> 7.380 deg).
   auto stage = [&](const PlantState& x) { return derivative(x, in, std::sin(x.pitch_rad), std::cos(x.pitch_rad)); };
-  const PlantDerivative k1 = stage(s);
+  const SinCos first = sin_cos(s.pitch_rad);  // usually the measurement's pitch, already computed
+  const PlantDerivative k1 = derivative(s, in, first.sin, first.cos);
   const PlantDerivative k2 = stage(add(s, k1, 0.5 * dt_s));
   const PlantDerivative k3 = stage(add(s, k2, 0.5 * dt_s));
   const PlantDerivative k4 = stage(add(s, k3, dt_s));

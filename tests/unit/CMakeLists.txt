@@ -35,6 +35,7 @@ dive_add_gtest(core_unit_test
   kalman_filter_test.cpp
   vehicle_estimator_test.cpp
   state_estimator_test.cpp
+  sin_cos_test.cpp
   LINK dive_core)
 
 # The plant's command protocol (node/plant_protocol.hpp): header-only and pure, no DDS to link.
