@@ -55,8 +55,10 @@ DepthAutopilot::Output DepthAutopilot::update(const Sample& sample) {
       generator_.reset(x(0) + 2.0 * p_.law.zeta1 * x(2) / p_.law.omega1_radps, x(2));
     }
     reference_ft = generator_.reference();
-    law_.update(x, Vector2(reference_ft, 0.0), tick.dt_s);
+    // The generator steps first: it needs nothing of the law, so its serial RK4 overlaps the law's in
+    // the CPU instead of waiting behind it (the law still gets the reference of the sample's start).
     generator_.step(*target_ft_, tick.dt_s);
+    law_.update(x, Vector2(reference_ft, 0.0), tick.dt_s);
   }
   last_x_ = x;
   const Vector2 command_deg = law_.command_deg();
