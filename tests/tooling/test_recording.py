@@ -84,6 +84,15 @@ def test_a_mission_resend_is_a_repeated_request_id_on_the_states_clock():
     assert rec.mission_resends(refs, recv_ns, sim_s) == [(4.0, 29.144)]
 
 
+def test_a_resend_whose_original_the_recorder_missed_is_known_by_its_new_stamp():
+    # divectl's request: id = its stamp; the watchdog's re-send keeps the id and stamps anew. The original
+    # (id 7, stamped 7) is not in this recording, as in a CI soak where dive-record missed it.
+    refs = [{"recv_ns": "350", "stamp_ns": "340", "request_id": "7", "target_depth_m": "29.144"},
+            {"recv_ns": "500", "stamp_ns": "9", "request_id": "9", "target_depth_m": "20"}]
+    recv_ns, sim_s = [0, 100, 200, 300, 400, 500], [0.0, 1.0, 2.0, 3.0, 4.0, 5.0]
+    assert rec.mission_resends(refs, recv_ns, sim_s) == [(4.0, 29.144)]
+
+
 def test_settling_counts_again_from_a_resend_to_a_restarted_autopilot():
     # Command at 0 s to 10 m; the autopilot restarts and gets the mission again at 150 s, overshooting
     # 1.2 m at 210 s. From the command alone that counts; from the re-send it is still settling.

@@ -116,13 +116,19 @@ def worst_settled_error(sim_s, depth_m, schedule, settle_after_s):
 
 
 def mission_resends(references, recv_ns, sim_s):
-    """(sim time, target) of each mission re-send in a depth_reference recording: a request id seen before.
-    The watchdog re-sends the mission only to an autopilot that has none (a restarted one), which starts
-    a new reference from where the vehicle is: the settle time counts again from there. recv_ns/sim_s
-    are the states' (sorted), to put the re-send on the simulated clock."""
+    """(sim time, target) of each mission re-send in a depth_reference recording. The watchdog re-sends the
+    mission only to an autopilot that has none (a restarted one), which starts a new reference from where
+    the vehicle is: the settle time counts again from there. recv_ns/sim_s are the states' (sorted), to put
+    the re-send on the simulated clock.
+    A re-send is a request id seen before, or a sample stamped after its request id was made: divectl makes
+    a request's id from its own stamp (request_id = stamp_ns), and the watchdog's re-send keeps the id and
+    stamps anew. The second test is needed because the recording can miss the original: dive-record's
+    reader is volatile and misses some of divectl's short-lived writers (6 of 12 commands in one CI soak of
+    faults, whose re-sends then went unrecognised and the restarts' overshoot was judged as settled)."""
     seen, out = set(), []
     for r in sorted(references, key=lambda r: int(r["recv_ns"])):
-        if r["request_id"] in seen:
+        restamped = r.get("stamp_ns") not in (None, "", r["request_id"])
+        if r["request_id"] in seen or restamped:
             k = bisect.bisect_left(recv_ns, int(r["recv_ns"]))
             if k < len(sim_s):
                 out.append((sim_s[k], float(r["target_depth_m"])))
