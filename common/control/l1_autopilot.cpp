@@ -75,7 +75,7 @@ L1Autopilot::L1Autopilot(const L1Params& p, const Eigen::Matrix2d& nominal_input
 
 void L1Autopilot::reset(const Vector4& state) {
   set_origin(params_.depth_origin_span_ft > 0.0 && std::isfinite(state(0)) ? state(0) : 0.0);
-  z_.x_hat = state - Vector4(origin_ft_, 0.0, 0.0, 0.0);
+  z_.x_hat = state - origin_state_;
   z_.omega = Vector2::Constant(params_.omega_initial);
   z_.mu.setZero();
   z_.sigma.setZero();
@@ -103,9 +103,9 @@ void L1Autopilot::move_depth_origin(double origin_ft, const Vector4& state) {
   const double delta_ft = origin_ft - origin_ft_;
   if (!(params_.depth_origin_span_ft > 0.0) || !std::isfinite(delta_ft) || !state.allFinite() || delta_ft == 0.0)
     return;
-  const Vector4 x_before = state - Vector4(origin_ft_, 0.0, 0.0, 0.0);
-  const Vector4 x_after = state - Vector4(origin_ft, 0.0, 0.0, 0.0);
+  const Vector4 x_before = state - origin_state_;
   set_origin(origin_ft);
+  const Vector4 x_after = state - origin_state_;
   z_.x_hat(0) -= delta_ft;
   // eta = Omega uc + mu |x| + sigma must follow Kg y_r, which moved by -Kg (delta, 0).
   const Vector2 eta_shift = -kg_ * Vector2(delta_ft, 0.0);
