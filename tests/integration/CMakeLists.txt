@@ -102,6 +102,7 @@ if(TARGET dive-plant AND TARGET dive-autopilot AND TARGET dive-watchdog)
              COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/realtime_test.py ${case}
                      --bin-dir ${PROJECT_BINARY_DIR}/services --config ${PROJECT_SOURCE_DIR}/config)
     set_tests_properties(integration_realtime_${case} PROPERTIES TIMEOUT 120 LABELS integration
-                         FIXTURES_REQUIRED keystore ENVIRONMENT "${DIVE_TEST_SECURITY_ENV}")
+                         FIXTURES_REQUIRED keystore ENVIRONMENT "${DIVE_TEST_SECURITY_ENV}"
+                         SKIP_RETURN_CODE 77)  # entered_with_capability without the capabilities
   endforeach()
 endif()

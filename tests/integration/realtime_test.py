@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Integration tests (issue 12): --realtime on the real services, with and without the capabilities.
+"""Integration tests: --realtime on the real services, with and without the capabilities.
 
 Each case runs a service in a test-unique DDS domain (tools/dive/domain.py) and waits for it to exit
 (subprocess timeout; nothing sleeps). The capabilities are dropped with util-linux setpriv (as root: from
@@ -12,7 +12,9 @@ memlock limits set in the child; as a non-root user the service has neither to b
                              exit 2, the message names CAP_IPC_LOCK and memlock
   entered_with_capability    dive-plant --realtime --max-steps 25 with the capabilities: exit 0, the log
                              says the loop thread runs SCHED_FIFO at services.yaml's plant priority
-                             (skipped when this process has no CAP_SYS_NICE to give)
+                             (exit 77, ctest SKIP_RETURN_CODE, with "SKIPPED: <reason>" when this process
+                             has no CAP_SYS_NICE to give, or neither CAP_IPC_LOCK nor an unlimited memlock;
+                             tools/ci-skips.py fails CI when the capabilities were there)
 """
 import os
 import resource
@@ -26,6 +28,7 @@ from dive.harness import argument_parser, run_case, service_env  # noqa: E402
 
 DOMAIN = claim_domain()
 CAP_SYS_NICE, CAP_IPC_LOCK = 23, 14  # linux/capability.h
+SKIP = 77  # ctest SKIP_RETURN_CODE: a case that cannot run here is reported skipped, never passed
 
 
 def has_effective_capability(bit):
@@ -76,12 +79,13 @@ def refused_without_ipc_lock(args):
 
 
 def entered_with_capability(args):
+    # The same rule as tools/ci-skips.py's prerequisite "realtime capabilities": keep the two alike.
     if not has_effective_capability(CAP_SYS_NICE):
-        print("entered_with_capability: skipped, this process has no CAP_SYS_NICE to give")
-        return
+        print("SKIPPED: entered_with_capability: this process has no CAP_SYS_NICE to give")
+        sys.exit(SKIP)
     if not has_effective_capability(CAP_IPC_LOCK) and resource.getrlimit(resource.RLIMIT_MEMLOCK)[0] != resource.RLIM_INFINITY:
-        print("entered_with_capability: skipped, no CAP_IPC_LOCK and a finite memlock limit")
-        return
+        print("SKIPPED: entered_with_capability: no CAP_IPC_LOCK and a finite memlock limit")
+        sys.exit(SKIP)
     rc, out = run(args, [exe(args, "dive-plant"), "--realtime", "--max-steps", "25"])
     assert rc == 0, f"exit {rc}, expected 0"
     assert "dive-plant: realtime: loop thread SCHED_FIFO 80, memory locked" in out, out  # services.yaml plant
