@@ -1,25 +1,29 @@
 #!/usr/bin/env python3
-"""No foreign participant can crash a service (issue 10). The test makes its own venv with PyPI
-`cyclonedds==11.0.1` (the release whose TypeLookup replies crashed libddsc 0.10.2, docs/security.md
-"Foreign participants and the type-lookup crash"), starts the vehicle in lockstep (plant, autopilot,
-watchdog; secured with DIVE_KEYSTORE when given, else DIVE_INSECURE=1), flies it to TARGET_M, then runs
-tests/security/foreign_client.py -- every dive topic read and written, types written from the IDL -- for
-CLIENT_S and asserts:
+"""No foreign participant can crash a service. Two legs, one ctest each (foreign_client.cmake):
+
+--leg client: the test makes its own venv with PyPI `cyclonedds==11.0.1` (the release whose TypeLookup
+replies crashed libddsc 0.10.2, docs/security.md "Foreign participants and the type-lookup crash"), starts
+the vehicle in lockstep (plant, autopilot, watchdog; secured with DIVE_KEYSTORE when given, else
+DIVE_INSECURE=1), flies it to TARGET_M, then runs tests/security/foreign_client.py -- every dive topic read
+and written, types written from the IDL -- for CLIENT_S and asserts:
   - every service process is still alive afterwards (the crash killed them within a second);
   - secured: the client (no credentials) matched none of our endpoints on any topic, and the vehicle did
     not move, the mode stayed NOMINAL and the plant applied only "l1";
   - insecure: the client matched and exchanged data (the services decode its samples and survive), and the
     plant refused its 1000-strength commands (plant_status.commands_foreign > 0).
-Secured, then an authenticated operator: the PyPI wheel's libddsc is built without DDS Security, so this
-client is cyclonedds-python OPERATOR_PACKAGE built from its sdist against Debian's libddsc 0.10.2 (which has
-security) in a second venv (--operator-venv; about 8 s of pip on this machine). It runs
+
+--leg operator (secured only): an authenticated operator. The PyPI wheel's libddsc is built without DDS
+Security, so this client is cyclonedds-python OPERATOR_PACKAGE built from its sdist against Debian's libddsc
+0.10.2 (which has security) in its own venv (--venv; about 8 s of pip on this machine). It runs
 tools/examples/operator_client.py with the keystore's operator enclave and asserts: it printed state and
 status, the autopilot accepted its depth request, the vehicle went there, and every service is alive.
-When that venv cannot be built (no PyPI, no compiler), it prints "operator identity: NOT RUN: <reason>".
 
-When the 11.0.1 package cannot be installed (no PyPI), it prints SKIPPED and exits 77 (ctest SKIP_RETURN_CODE).
+A leg whose venv cannot be built (no PyPI; for the operator also no Debian libddsc or no compiler) prints
+"SKIPPED: <reason>" and exits 77 (ctest SKIP_RETURN_CODE); tools/ci-skips.py fails CI when that happened
+although PyPI answered.
 
-  foreign_client_test.py --bin-dir B --config C --venv DIR [--keystore K --operator-venv DIR]
+  foreign_client_test.py --leg client --bin-dir B --config C --venv DIR [--keystore K]
+  foreign_client_test.py --leg operator --bin-dir B --config C --venv DIR --keystore K
 """
 import json
 import os
@@ -52,9 +56,13 @@ def make_venv(venv):
         r = subprocess.run([py, "-m", "pip", "install", "--quiet", PACKAGE], capture_output=True, text=True,
                            timeout=600)
     if r.returncode != 0:
-        print(f"SKIPPED: could not install {PACKAGE} into {venv}: {r.stderr.strip()[-800:]}")
-        sys.exit(SKIP)
+        skip(f"could not install {PACKAGE} into {venv}: {r.stderr.strip()[-800:]}")
     return py
+
+
+def skip(reason):
+    print(f"SKIPPED: {reason}")
+    sys.exit(SKIP)
 
 
 def make_operator_venv(venv):
@@ -109,11 +117,8 @@ def run_client(py, v, extra_env=None):
     return r
 
 
-def main(a):
-    py = make_venv(a.venv)
-    secured = bool(a.keystore)
-    # Built before the vehicle starts, so pip's time never counts against the vehicle's.
-    op_py, op_reason = make_operator_venv(a.operator_venv) if secured and a.operator_venv else (None, None)
+def start_vehicle(a, secured):
+    """The vehicle in lockstep, secured with a.keystore or insecure; NOMINAL and at TARGET_M."""
     os.environ.pop("DIVE_INSECURE", None)
     if secured:
         os.environ["DIVE_KEYSTORE"] = a.keystore
@@ -123,6 +128,17 @@ def main(a):
     try:
         v.wait_mode("NOMINAL", 90)
         v.fly_to(TARGET_M, 200, "first manoeuvre")
+    except BaseException:
+        v.close()
+        raise
+    return v
+
+
+def client_leg(a):
+    py = make_venv(a.venv)
+    secured = bool(a.keystore)
+    v = start_vehicle(a, secured)
+    try:
         t0 = time.time_ns()
         r = run_client(py, v)
         t1 = time.time_ns()
@@ -156,17 +172,30 @@ def main(a):
             assert plant.get("commands_foreign", 0) > 0, f"the plant did not refuse the 1000-strength writer: {plant}"
             print(f"insecure: matched and exchanged data; plant refused {plant['commands_foreign']} foreign commands "
                   f"from {plant.get('foreign_command_writers')} writer(s)")
-        if op_py:
-            run_operator(op_py, v, a.keystore)
-        elif op_reason:
-            print(f"operator identity: NOT RUN: {op_reason}")
-        print("foreign_client_test: PASS")
+        print("foreign_client_test client: PASS")
+    finally:
+        v.close()
+
+
+def operator_leg(a):
+    assert a.keystore, "--leg operator needs --keystore (the operator is an authenticated identity)"
+    # Built before the vehicle starts, so pip's time never counts against the vehicle's.
+    py, reason = make_operator_venv(a.venv)
+    if not py:
+        skip(f"operator identity: {reason}")
+    v = start_vehicle(a, secured=True)
+    try:
+        run_operator(py, v, a.keystore)
+        print("foreign_client_test operator: PASS")
     finally:
         v.close()
 
 
 if __name__ == "__main__":
     p = argument_parser(required=("--venv",))
-    p.add_argument("--keystore")
-    p.add_argument("--operator-venv", help="secured only: venv for the operator-identity client (built if absent)")
-    sys.exit(main(p.parse_args()))
+    p.add_argument("--leg", choices=("client", "operator"), required=True,
+                   help="client: the PyPI 11.0.1 client (--venv: its venv); operator: the authenticated operator "
+                        "(--venv: the venv its sdist binding is built in)")
+    p.add_argument("--keystore", help="secured: the keystore the services and the operator use")
+    args = p.parse_args()
+    (client_leg if args.leg == "client" else operator_leg)(args)
