@@ -15,7 +15,7 @@ the file's order), one module-scoped stack:
   7 down      `compose down -v` leaves no container, network or volume of the project
 
 Faults 4-5 are one helper, fault_phase(inject, heal). Without a usable Docker Engine the module is skipped
-("e2e: SKIPPED ..."). The last line is "e2e: N passed, M failed" (conftest.py).
+("e2e: SKIPPED ...", exit 77). The last line is "e2e: N passed, M failed" (conftest.py).
 
 Environment: DIVE_E2E_PROJECT (dive-e2e), DIVE_IMAGE (dive-autopilot:latest), DIVE_BASE_IMAGE
 (debian:bookworm-slim), DIVE_E2E_TIME_MULTIPLIER (5), DIVE_E2E_LOSS_PCT (20), DIVE_E2E_LOSS_S (60),

@@ -10,5 +10,7 @@ if(DEBIAN_PYTHON3)
   if(TARGET envelope-replay)
     set(tooling_env "DIVE_ENVELOPE_REPLAY=$<TARGET_FILE:envelope-replay>")
   endif()
-  set_tests_properties(tooling_pytest PROPERTIES TIMEOUT 120 LABELS tooling ENVIRONMENT "${tooling_env}")
+  # Exit 77 when a test skipped and none failed (conftest.py): reported skipped, not passed.
+  set_tests_properties(tooling_pytest PROPERTIES TIMEOUT 120 LABELS tooling ENVIRONMENT "${tooling_env}"
+                       SKIP_RETURN_CODE 77)
 endif()
