@@ -28,6 +28,9 @@ cli:
 security:                     # DDS Security (docs/security.md); --keystore/DIVE_KEYSTORE and --insecure/DIVE_INSECURE override
   keystore: ""                # keystore root made by tools/dive-keystore init DIR; relative = against the cwd; "" = none given
   insecure: false             # true runs WITHOUT DDS Security (anyone on the network can command the vehicle): never aboard
+wire:                         # what every receiver holds samples from the wire to (docs/wire-validation.md)
+  max_clock_skew_s: 1.0       # a stamp this far ahead of the receiver's wall clock is refused: hosts need clocks
+                              # synchronised (NTP) well within it; 0.001..60 s
 realtime:                     # only with --realtime / DIVE_REALTIME (docs/realtime.md); refused (exit 2) without CAP_SYS_NICE
   plant:                      # the vehicle's clock: its period jitter is everyone's, so the highest priority
     priority: 80              # SCHED_FIFO 1..99 of the loop thread

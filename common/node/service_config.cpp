@@ -137,6 +137,10 @@ void read_realtime_service(config::ParamReader& section, const std::string& serv
   s.reject_unknown();
 }
 
+// A bound below a millisecond would refuse the stamps of hosts NTP keeps in step; beyond a minute it
+// would refuse nothing a clock can be wrong by and still be called synchronised.
+constexpr double kMaxClockSkewMinS = 0.001, kMaxClockSkewMaxS = 60.0;
+
 void read_realtime(config::ParamReader& root, RealtimeServicesParams& r) {
   auto section = root.child("realtime");
   read_realtime_service(section, "plant", r.plant);
@@ -172,8 +176,8 @@ ServiceConfig load_service_config(const std::string& dir) {
   ParamReader root(config::load_yaml_file(file, true), file, "");
   auto p = root.child("plant");
   p.text("mode", c.plant.mode, {"realtime", "lockstep"});
-  p.number("rate_hz", c.plant.rate_hz, 1.0, 1000.0, "Hz");
-  p.number("time_multiplier", c.plant.time_multiplier, 0.01, 1000.0, "1");
+  p.number("rate_hz", c.plant.rate_hz, kPlantRateMinHz, kPlantRateMaxHz, "Hz");
+  p.number("time_multiplier", c.plant.time_multiplier, kTimeMultiplierMin, kTimeMultiplierMax, "1");
   p.number("command_timeout_s", c.plant.command_timeout_s, 0.001, 60.0, "s");
   // Range-checked against the plane limit below (check_safe_planes), not a literal here.
   p.number("safe_bow_deg", c.plant.safe_bow_deg, -90.0, 90.0, "deg");
@@ -200,6 +204,9 @@ ServiceConfig load_service_config(const std::string& dir) {
   cli.reject_unknown();
   read_security(root, c.security);
   read_realtime(root, c.realtime);
+  auto w = root.child("wire");
+  w.number("max_clock_skew_s", c.wire.max_clock_skew_s, kMaxClockSkewMinS, kMaxClockSkewMaxS, "s");
+  w.reject_unknown();
   root.reject_unknown();
   if (c.autopilot.min_dt_s >= c.autopilot.max_dt_s)
     fail(file, "autopilot.min_dt_s", num(c.autopilot.min_dt_s) + " s is not below autopilot.max_dt_s",

@@ -10,6 +10,11 @@
 
 namespace dive::node {
 
+// The ranges services.yaml allows for plant.rate_hz and plant.time_multiplier; a PlantStatus on the wire
+// is held to the same ones (node::invalid_reason): a plant cannot be configured outside them.
+inline constexpr double kPlantRateMinHz = 1.0, kPlantRateMaxHz = 1000.0;
+inline constexpr double kTimeMultiplierMin = 0.01, kTimeMultiplierMax = 1000.0;
+
 struct PlantServiceParams {
   std::string mode = "realtime";     // realtime | lockstep
   double rate_hz = 50.0;             // state publication / plant step rate
@@ -43,6 +48,15 @@ struct CliParams {
   double discovery_timeout_s = 5.0;
 };
 
+// What every receiver holds samples from the wire to (node/wire.hpp, docs/wire-validation.md).
+struct WireParams {
+  // A stamp may lead the receiver's wall clock by this much before it is refused. NTP keeps hosts on
+  // one network within milliseconds of each other; a host that never synchronised is off by seconds
+  // or more. 1 s tolerates a poorly synchronised host and still refuses an unsynchronised one, far
+  // below the 10 s after which a reference is stale (autopilot.max_reference_age_s).
+  double max_clock_skew_s = 1.0;
+};
+
 // DDS Security defaults for every program (the --keystore / --insecure options and their env vars
 // override them, see node/cli_options.hpp).
 struct SecurityParams {
@@ -66,6 +80,7 @@ struct ServiceConfig {
   CliParams cli;
   SecurityParams security;
   RealtimeServicesParams realtime;
+  WireParams wire;
 };
 
 // Reads <dir>/services.yaml over the defaults; throws config::ConfigError naming the key. Also loads

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include "dds/error.hpp"
+#include "node/service_config.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -171,10 +172,79 @@ std::string invalid_reason(const dive_OperatorRequest& q) {
   return r;
 }
 
+namespace {
+// The plant's own rules for its counters (PlantLane, PlantNode); "" when all hold.
+std::string plant_counters_reason(const dive_PlantStatus& p) {
+  const auto u = [](std::uint64_t v) { return static_cast<unsigned long long>(v); };
+  // sim_time_s is step * (1 / rate_hz) in the plant: equal to rounding, far below a step.
+  const double expected_s = static_cast<double>(p.step) / p.rate_hz;
+  if (std::abs(p.sim_time_s - expected_s) > kSimTimePerStepTolerance * std::max(1.0, expected_s))
+    return fmt::format("sim_time_s {} is not step {} / rate_hz {} ({} s)", p.sim_time_s, u(p.step), p.rate_hz, expected_s);
+  // One overrun at most per realtime tick, and each tick steps the vehicle once.
+  if (p.overruns > p.step) return fmt::format("overruns {} beyond step {}", u(p.overruns), u(p.step));
+  if (p.lockstep && p.overruns != 0) return fmt::format("overruns {} in lockstep (it has no deadline)", u(p.overruns));
+  if (p.source_changed_step > p.step)
+    return fmt::format("source_changed_step {} beyond step {}", u(p.source_changed_step), u(p.step));
+  // One measurement at start and one after each step: no more can have been dropped.
+  if (p.sensor_dropped > p.step + 1)
+    return fmt::format("sensor_dropped {} beyond the step + 1 = {} measurements", u(p.sensor_dropped), u(p.step + 1));
+  if (p.command_timed_out && p.command_timeouts == 0) return "command_timed_out without a command_timeouts counted";
+  if ((p.command_source_changes == 0) != (p.source_changed_ns == 0))
+    return fmt::format("command_source_changes {} with source_changed_ns {} (0 exactly when it never changed)",
+                       u(p.command_source_changes), p.source_changed_ns);
+  if (p.foreign_command_writers > 0 && p.commands_foreign == 0)
+    return fmt::format("foreign_command_writers {} without a foreign command", u(p.foreign_command_writers));
+  if (!p.lockstep && p.holding) return "holding in realtime (hold points are lockstep only)";
+  if (!p.lockstep && p.watchdog_writers > 0)
+    return fmt::format("watchdog_writers {} in realtime (counted in sequenced lockstep only)", p.watchdog_writers);
+  return {};
+}
+}  // namespace
+
 std::string invalid_reason(const dive_PlantStatus& p) {
-  return first({string_ok("vehicle_id", p.vehicle_id), string_ok("command_source", p.command_source),
-                string_ok("previous_command_source", p.previous_command_source),
-                finite_in("sim_time_s", p.sim_time_s, 0.0, kSimTimeMaxS)});
+  const std::string r = first({string_ok("vehicle_id", p.vehicle_id), string_ok("command_source", p.command_source),
+                               string_ok("previous_command_source", p.previous_command_source),
+                               finite_in("sim_time_s", p.sim_time_s, 0.0, kSimTimeMaxS),
+                               finite_in("rate_hz", p.rate_hz, kPlantRateMinHz, kPlantRateMaxHz),
+                               finite_in("time_multiplier", p.time_multiplier, kTimeMultiplierMin, kTimeMultiplierMax)});
+  // The counters are judged by step and rate_hz: only once those are sound.
+  return r.empty() ? plant_counters_reason(p) : r;
+}
+
+StampLimits stamp_limits(double max_clock_skew_s) {
+  return {static_cast<std::int64_t>(std::llround(max_clock_skew_s * 1e9))};
+}
+
+std::string stamp_reason(const char* field, std::int64_t stamp_ns, std::int64_t now_ns, const StampLimits& limits) {
+  if (stamp_ns < 0) return fmt::format("{} {} ns is before the Unix epoch", field, stamp_ns);
+  // In int64 ns the epoch spans +-292 years: now + skew cannot overflow for any real clock.
+  if (stamp_ns > now_ns + limits.max_clock_skew_ns)
+    return fmt::format("{} is {:.3f} s ahead of the receiver's clock (beyond the {:.3f} s skew allowed: are the "
+                       "hosts' clocks synchronised?)",
+                       field, static_cast<double>(stamp_ns - now_ns) * 1e-9,
+                       static_cast<double>(limits.max_clock_skew_ns) * 1e-9);
+  return {};
+}
+
+namespace {
+template <typename T>
+std::string stamp_only(const T& s, std::int64_t now_ns, const StampLimits& limits) {
+  return stamp_reason("stamp_ns", s.stamp_ns, now_ns, limits);
+}
+}  // namespace
+
+std::string stamp_reason(const dive_VehicleState& s, std::int64_t now_ns, const StampLimits& l) { return stamp_only(s, now_ns, l); }
+std::string stamp_reason(const dive_HydroplaneCommand& c, std::int64_t now_ns, const StampLimits& l) { return stamp_only(c, now_ns, l); }
+std::string stamp_reason(const dive_DepthReference& r, std::int64_t now_ns, const StampLimits& l) { return stamp_only(r, now_ns, l); }
+std::string stamp_reason(const dive_AutopilotStatus& s, std::int64_t now_ns, const StampLimits& l) { return stamp_only(s, now_ns, l); }
+std::string stamp_reason(const dive_OperatorRequest& r, std::int64_t now_ns, const StampLimits& l) { return stamp_only(r, now_ns, l); }
+
+std::string stamp_reason(const dive_SupervisorEvent& e, std::int64_t now_ns, const StampLimits& l) {
+  return first({stamp_only(e, now_ns, l), stamp_reason("since_ns", e.since_ns, now_ns, l)});
+}
+
+std::string stamp_reason(const dive_PlantStatus& p, std::int64_t now_ns, const StampLimits& l) {
+  return first({stamp_only(p, now_ns, l), stamp_reason("source_changed_ns", p.source_changed_ns, now_ns, l)});
 }
 
 std::set<std::int32_t> command_writer_strengths(const dds::QosProfiles& profiles) {

@@ -49,6 +49,9 @@ inline constexpr double kAngularRateMaxRadps = 10.0;
 inline constexpr double kDepthMaxAbsM = 11000.0;
 // sim_time_s beyond ~300 years of simulated time is garbage (and would lose dt resolution).
 inline constexpr double kSimTimeMaxS = 1e10;
+// PlantStatus.sim_time_s is step * (1 / rate_hz) in the plant: it may differ from step / rate_hz by
+// double rounding (~1e-16 relative), never by this much (a part in a billion, a microsecond a day).
+inline constexpr double kSimTimePerStepTolerance = 1e-9;
 
 // True when `chars` (a fixed-size IDL string<N> buffer) holds a NUL within its size and the text
 // before it is valid UTF-8 (no overlong forms, no surrogates, nothing above U+10FFFF).
@@ -75,7 +78,33 @@ std::string invalid_reason(const dive_DepthReference& r);
 std::string invalid_reason(const dive_AutopilotStatus& s);
 std::string invalid_reason(const dive_SupervisorEvent& e);
 std::string invalid_reason(const dive_OperatorRequest& r);
+// PlantStatus is also checked against the plant's own rules: rate_hz and time_multiplier inside the
+// ranges services.yaml allows (node/service_config.hpp), sim_time_s = step / rate_hz, and counters that
+// the plant's definitions bound (overruns and source_changed_step not beyond step, sensor_dropped not
+// beyond the step + 1 measurements taken, a timed-out command implies a timeout counted, a source change
+// counted exactly when its stamp is set, holding and watchdog_writers only in lockstep, no overrun there).
 std::string invalid_reason(const dive_PlantStatus& p);
+
+// Stamps. Every time on the wire -- stamp_ns of every topic, SupervisorEvent.since_ns and
+// PlantStatus.source_changed_ns -- is the writer's wall clock (ns since the Unix epoch) when it wrote,
+// in lockstep too: simulated time, which lockstep runs many times faster than wall time, travels only in
+// sim_time_s and step and is never compared with a clock. So a stamp later than the receiver's own wall
+// clock `now_ns` by more than max_clock_skew (services.yaml wire.max_clock_skew_s) was not taken on a
+// clock synchronised with the receiver's, and one before the epoch is garbage: both are refused. A
+// stamp in the past is never refused here (its age is the consumer's to judge, e.g. a stale reference).
+struct StampLimits {
+  std::int64_t max_clock_skew_ns;
+};
+[[nodiscard]] StampLimits stamp_limits(double max_clock_skew_s);
+// "" or "<field> ... ahead of the receiver's clock ..." for one stamp (0 is a valid "never").
+std::string stamp_reason(const char* field, std::int64_t stamp_ns, std::int64_t now_ns, const StampLimits& limits);
+std::string stamp_reason(const dive_VehicleState& s, std::int64_t now_ns, const StampLimits& limits);
+std::string stamp_reason(const dive_HydroplaneCommand& c, std::int64_t now_ns, const StampLimits& limits);
+std::string stamp_reason(const dive_DepthReference& r, std::int64_t now_ns, const StampLimits& limits);
+std::string stamp_reason(const dive_AutopilotStatus& s, std::int64_t now_ns, const StampLimits& limits);
+std::string stamp_reason(const dive_SupervisorEvent& e, std::int64_t now_ns, const StampLimits& limits);
+std::string stamp_reason(const dive_OperatorRequest& r, std::int64_t now_ns, const StampLimits& limits);
+std::string stamp_reason(const dive_PlantStatus& p, std::int64_t now_ns, const StampLimits& limits);
 
 // The ownership strengths of the command-topic writer profiles in qos.yaml: "command" and every
 // profile named "command_*" (today 20, 10, 30). The plant obeys only writers offering one of them.

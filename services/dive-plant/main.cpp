@@ -16,8 +16,10 @@ int main(int argc, char** argv) {
   std::vector<double> hold_at_s;
   app.add_option("--mode", mode, "realtime | lockstep (default from services.yaml)")
       ->check(CLI::IsMember({"realtime", "lockstep"}));
-  app.add_option("--rate-hz", rate_hz, "Step rate")->check(CLI::Range(1.0, 1000.0));
-  app.add_option("--time-multiplier", multiplier, "Realtime: simulated s per wall s")->check(CLI::Range(0.01, 1000.0));
+  app.add_option("--rate-hz", rate_hz, "Step rate")
+      ->check(CLI::Range(dive::node::kPlantRateMinHz, dive::node::kPlantRateMaxHz));
+  app.add_option("--time-multiplier", multiplier, "Realtime: simulated s per wall s")
+      ->check(CLI::Range(dive::node::kTimeMultiplierMin, dive::node::kTimeMultiplierMax));
   app.add_option("--disturbance", disturbance, "Disturbance scale (Table 5: 1, 5, 10)")->check(CLI::Range(0.0, 1000.0));
   app.add_option("--seed", seed, "Disturbance seed");
   app.add_option("--initial-depth-m", initial_depth_m, "Depth at start")->check(CLI::Range(0.0, 1000.0));
@@ -29,12 +31,16 @@ int main(int argc, char** argv) {
                  "SIGUSR1 (the soak runner's hold points; comma-separated)")
       ->delimiter(',')
       ->check(CLI::Range(0.0, 1e9));
+  bool wait_for_recorder = false;
+  app.add_flag("--wait-for-recorder", wait_for_recorder,
+               "Publish the first state only once dive-record is matched (a soak's recording then holds every state)");
   CLI11_PARSE(app, argc, argv);
   dive::node::apply_logging(common);
   if (const int rc = dive::node::check_security(common, "plant", "dive-plant")) return rc;
   try {
     auto sim_cfg = dive::config::load_sim_config(common.config_dir);
-    auto svc = dive::node::load_service_config(common.config_dir).plant;
+    const auto service_config = dive::node::load_service_config(common.config_dir);
+    auto svc = service_config.plant;
     if (!mode.empty()) svc.mode = mode;
     if (!hold_at_s.empty() && (svc.mode != "lockstep" || common.vehicle_ids.size() != 1)) {
       spdlog::error("dive-plant: --hold-at-s needs --mode lockstep and one vehicle");
@@ -47,8 +53,9 @@ int main(int argc, char** argv) {
     sim_cfg.disturbance.seed = seed.value_or(sim_cfg.disturbance.seed);
     const auto environment =
         environment_file.empty() ? dive::config::EnvironmentConfig{} : dive::config::load_environment(environment_file);
-    dive::plant::PlantNode node(common, sim_cfg, svc, environment, hold_at_s);
+    dive::plant::PlantNode node(common, sim_cfg, svc, environment, hold_at_s, service_config.wire);
     if (const int rc = dive::node::enter_realtime(common, "plant", "dive-plant")) return rc;
+    if (wait_for_recorder) node.wait_for_recorder();
     node.run(max_steps);
   } catch (const dive::config::ConfigError& e) {
     spdlog::error("{}", e.what());

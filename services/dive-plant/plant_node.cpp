@@ -24,6 +24,22 @@ std::vector<PlantLane> make_lanes(const node::CommonOptions& common, const model
   return lanes;
 }
 
+// dive-record's readers keep every sample (history keep_all) and no other reader of the state topic does.
+bool keep_all_reader_matched(const dds::WriterBase& writer) {
+  std::vector<dds_instance_handle_t> readers(64);
+  const dds_return_t n = dds_get_matched_subscriptions(writer.handle(), readers.data(), readers.size());
+  for (dds_return_t i = 0; i < std::min<dds_return_t>(n, static_cast<dds_return_t>(readers.size())); ++i) {
+    dds_builtintopic_endpoint_t* reader = dds_get_matched_subscription_data(writer.handle(), readers[i]);
+    if (reader == nullptr) continue;  // unmatched since
+    dds_history_kind_t kind = DDS_HISTORY_KEEP_LAST;
+    std::int32_t depth = 0;
+    const bool keep_all = dds_qget_history(reader->qos, &kind, &depth) && kind == DDS_HISTORY_KEEP_ALL;
+    dds_builtintopic_free_endpoint(reader);
+    if (keep_all) return true;
+  }
+  return false;
+}
+
 std::vector<std::pair<std::string, std::size_t>> index_lanes(const std::vector<PlantLane>& lanes) {
   std::vector<std::pair<std::string, std::size_t>> index;
   index.reserve(lanes.size());
@@ -42,7 +58,7 @@ model::WorldParams world_params(const sim::SimConfig& sim_cfg, const node::Plant
 
 PlantNode::PlantNode(const node::CommonOptions& common, const sim::SimConfig& sim_cfg,
                      const node::PlantServiceParams& svc, const config::EnvironmentConfig& environment,
-                     const std::vector<double>& hold_at_s)
+                     const std::vector<double>& hold_at_s, const node::WireParams& wire)
     : common_(common),
       svc_(svc),
       lockstep_(svc.mode == "lockstep"),
@@ -59,6 +75,7 @@ PlantNode::PlantNode(const node::CommonOptions& common, const sim::SimConfig& si
       shutdown_(waitset_),
       lockstep_done_(link_.participant),
       gate_(link_.command_reader.handle(), node::command_writer_strengths(qos_)),
+      stamp_limits_(node::stamp_limits(wire.max_clock_skew_s)),
       holds_(hold_at_s, 1.0 / svc.rate_hz) {
   using Role = PlantLane::Arbiter::Role;
   if (!lockstep_ && node::sequenced_lockstep(qos_))
@@ -116,7 +133,7 @@ PlantLane* PlantNode::lane_for(const dive_HydroplaneCommand& c) {
 }
 
 // One sample: the writer gate first, then to its vehicle's lane (none: another plant's vehicle, ignored),
-// the wire checks, and applied. A command that changes the source publishes the lane's status at once.
+// the wire checks (fields, stamp, seq moving forward per writer), and applied. A command that changes the source publishes the lane's status at once.
 // A writer of a strength no configured role has is refused whichever vehicle it names, and counted in the
 // status of its vehicle or, when that is not one of ours, of every vehicle this plant serves: a foreign
 // writer on the domain is everyone's concern (and a typo'd vehicle id must not hide it).
@@ -137,13 +154,19 @@ void PlantNode::dispatch(const dds::Sample<dive_HydroplaneCommand>& sample) {
   if (lane == nullptr) return;
   if (!node::finite(c)) return lane->command_nonfinite(c);
   if (const auto why = node::invalid_reason(c); !why.empty()) return lane->command_invalid(c, why);
+  const std::int64_t now_ns = dds::wall_clock_ns();
+  if (const auto why = node::stamp_reason(c, now_ns, stamp_limits_); !why.empty()) return lane->command_invalid(c, why);
+  // Last: only a sample that is otherwise valid becomes its writer's last.
+  if (const auto why = command_progress_.check(sample.info.publication_handle, sample.info.instance_handle, c.seq);
+      !why.empty())
+    return lane->command_invalid(c, why);
   if (sequenced_) {
     const auto role = verdict.strength ? roles_.find(*verdict.strength) : roles_.end();
     if (role == roles_.end()) return;  // the gate allows only configured strengths: not reached
-    if (lane->offer_command(c, role->second, monotonic_s(), dds::wall_clock_ns())) publish_status(*lane);
+    if (lane->offer_command(c, role->second, monotonic_s(), now_ns)) publish_status(*lane);
     return;
   }
-  if (lane->apply_command(c, monotonic_s(), dds::wall_clock_ns())) publish_status(*lane);
+  if (lane->apply_command(c, monotonic_s(), now_ns)) publish_status(*lane);
 }
 
 // Takes every pending command (in batches of the reader's size; at most one batch per lane and one
@@ -328,6 +351,22 @@ bool PlantNode::held(PlantLane& lane) {
   publish_status(lane);
   spdlog::info("released at step {}, {} hold points left", lane.steps(), holds_.remaining());
   return false;
+}
+
+void PlantNode::wait_for_recorder() {
+  spdlog::info("dive-plant: waiting for the recorder (a state reader keeping every sample) before the first state");
+  dds::WaitSet matched(link_.participant);
+  const auto mask = link_.state_writer.status_mask();
+  link_.state_writer.set_status_mask(dds::Status::PublicationMatched);
+  matched.attach(link_.state_writer);
+  // Sliced so that SIGINT/SIGTERM (which wakes only the main waitset) ends the wait too.
+  while (!shutdown_.requested() && !keep_all_reader_matched(link_.state_writer)) {
+    (void)link_.state_writer.publication_matched();  // resets the status, so the next match triggers again
+    matched.wait(std::chrono::milliseconds(200));
+  }
+  matched.detach(link_.state_writer);
+  link_.state_writer.set_status_mask(mask);
+  if (!shutdown_.requested()) spdlog::info("dive-plant: recorder matched");
 }
 
 void PlantNode::run(std::uint64_t max_steps) {

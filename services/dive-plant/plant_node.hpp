@@ -8,8 +8,9 @@
 //   it does not serve is ignored silently: other plants' vehicles share the topic). A lane applies only
 //   commands from writers offering a configured ownership strength (qos.yaml command* profiles, read from
 //   the matched publication's QoS, judged per sample) and only when every field is valid
-//   (node/wire.hpp); others are counted (PlantStatus commands_foreign / commands_rejected) and logged
-//   rate-limited. No valid command for command_timeout_s -> safe angles.
+//   (node/wire.hpp), its stamp not ahead of this host's clock beyond wire.max_clock_skew_s and its seq
+//   above its writer's last (node/writer_progress.hpp); others are counted (PlantStatus commands_foreign /
+//   commands_rejected) and logged rate-limited. No valid command for command_timeout_s -> safe angles.
 // - realtime: one tick on monotonic absolute deadlines steps every lane and publishes every lane's
 //   state (overruns counted per tick, never caught up, reported in every lane's status); lockstep: each
 //   lane advances one step as soon as the command answering its current step arrived, republishing its
@@ -52,6 +53,7 @@
 #include "node/plant_protocol.hpp"
 #include "node/service_config.hpp"
 #include "node/wire.hpp"
+#include "node/writer_progress.hpp"
 #include "hold_points.hpp"
 #include "plant_lane.hpp"
 
@@ -65,9 +67,14 @@ class PlantNode {
  public:
   // `hold_at_s`: lockstep hold points (simulated s; see HoldPoints), empty for none.
   PlantNode(const node::CommonOptions& common, const sim::SimConfig& sim_cfg, const node::PlantServiceParams& svc,
-            const config::EnvironmentConfig& environment, const std::vector<double>& hold_at_s = {});
+            const config::EnvironmentConfig& environment, const std::vector<double>& hold_at_s = {},
+            const node::WireParams& wire = {});
   // Runs until SIGINT/SIGTERM, or until every lane made max_steps steps (0 = no limit).
   void run(std::uint64_t max_steps);
+  // Returns once a state reader that keeps every sample (history keep_all: dive-record's) is matched, or
+  // on SIGINT/SIGTERM. Called before run(), so a recording holds every state from the first: the soak's
+  // accounting counts a state the recorder missed before its first one as lost.
+  void wait_for_recorder();
   ~PlantNode();
   PlantNode(const PlantNode&) = delete;
   PlantNode& operator=(const PlantNode&) = delete;
@@ -124,6 +131,8 @@ class PlantNode {
   // strengths drive the planes; the strength is read from the matched publication's QoS, never from
   // the sample (source_id is the sender's claim).
   node::CommandWriterGate gate_;
+  node::StampLimits stamp_limits_;
+  node::WriterProgress command_progress_;  // seq per (writer, vehicle) of the commands allowed
   Clock::time_point started_ = Clock::now();
   std::map<std::int32_t, PlantLane::Arbiter::Role> roles_;  // sequenced lockstep: writer strength -> role
   std::set<std::int32_t> watchdog_strengths_;                // the standby and override profiles' strengths

@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "dds/strings.hpp"
+#include "model/units.hpp"
 #include "node/wire.hpp"
 
 namespace dive::watchdog {
@@ -36,6 +37,15 @@ void take_all(const dds::Reader<T>& reader, std::vector<dds::Sample<T>>& out, st
 std::string_view key_view(const char* chars, std::size_t n) { return {chars, strnlen(chars, n)}; }
 }  // namespace
 
+// "" when the sample's stamp is not ahead of this host's clock beyond the skew bound and its seq (and
+// `step`, where the writer counts it) moves forward for its writer and vehicle; else why not.
+template <typename T>
+std::string WatchdogNode::moves_forward(const dds::Sample<T>& sample, node::WriterProgress& progress,
+                                        std::optional<std::uint64_t> step) const {
+  if (auto why = node::stamp_reason(sample.data, dds::wall_clock_ns(), stamp_limits_); !why.empty()) return why;
+  return progress.check(sample.info.publication_handle, sample.info.instance_handle, sample.data.seq, step);
+}
+
 WatchdogNode::WatchdogNode(const node::CommonOptions& common, const sim::SimConfig& sim_cfg,
                            const node::ServiceConfig& svc, const config::WatchdogConfig& wd)
     : dds_(common),
@@ -55,6 +65,8 @@ WatchdogNode::WatchdogNode(const node::CommonOptions& common, const sim::SimConf
       writers_{standby_writer_, override_writer_, reference_writer_, event_writer_},
       sequenced_(node::sequenced_lockstep(dds_.qos)),
       nominal_model_(sim_cfg.plant),
+      stamp_limits_(node::stamp_limits(svc.wire.max_clock_skew_s)),
+      state_limits_{sim_cfg.plant.plane_limit_deg * model::kRadPerDeg},
       awake_(kAwakeMaxStepS),
       heartbeat_(node::make_heartbeat(common)) {
   for (const dds::Entity* e : {static_cast<const dds::Entity*>(&state_ready_),
@@ -154,6 +166,10 @@ void WatchdogNode::take_operator_requests() {
       invalid_.count("operator request", why);
       continue;
     }
+    if (const auto why = moves_forward(r, request_progress_, std::nullopt); !why.empty()) {
+      invalid_.count("operator request", why);
+      continue;
+    }
     if (r.data.kind != dive_OPERATOR_RESUME) continue;
     if (auto* lane = lane_for(r.data.vehicle_id)) lane->request_resume();
   }
@@ -173,6 +189,13 @@ void WatchdogNode::take_statuses() {
     bool valid = s.info.valid_data;
     if (valid)
       if (const auto why = node::invalid_reason(s.data); !why.empty()) {
+        invalid_.count("autopilot status", why);
+        valid = false;
+      }
+    // Its step echoes the plant's (back after a plant restart): seq only. A restarted autopilot is a new
+    // writer, so its status sequence starting again reaches the lane (WatchdogLane::on_status).
+    if (valid)
+      if (const auto why = moves_forward(s, status_progress_, std::nullopt); !why.empty()) {
         invalid_.count("autopilot status", why);
         valid = false;
       }
@@ -213,6 +236,13 @@ void WatchdogNode::take_states() {
     if (!s.info.valid_data || !node::valid_string(s.data.vehicle_id)) continue;
     auto* lane = lane_for(s.data.vehicle_id);
     if (lane == nullptr) continue;
+    // A malformed state goes on to the lane, which counts it (a non-finite one is a fault it detects);
+    // a sound one must also be stamped in time and move forward (a restarted plant is a new writer).
+    if (node::finite(s.data) && node::invalid_reason(s.data, state_limits_).empty())
+      if (const auto why = moves_forward(s, state_progress_, s.data.step); !why.empty()) {
+        invalid_.count("vehicle state", why);
+        continue;
+      }
     if (sequenced_) lane->queue_state(s.data);
     else if (lane->on_state(s.data, awake_now_s())) heartbeat_.beat();
   }

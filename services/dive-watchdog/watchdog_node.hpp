@@ -14,6 +14,7 @@
 
 #include <chrono>
 #include <map>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -29,6 +30,8 @@
 #include "node/cli_options.hpp"
 #include "node/service_config.hpp"
 #include "node/vehicle_dds.hpp"
+#include "node/wire.hpp"
+#include "node/writer_progress.hpp"
 #include "watchdog_lane.hpp"
 
 namespace dive::watchdog {
@@ -70,8 +73,17 @@ class WatchdogNode {
   LaneWriters writers_;
   bool sequenced_;  // node::sequenced_lockstep: verdicts per state (WatchdogLane::process_ready)
 
+  template <typename T>
+  [[nodiscard]] std::string moves_forward(const dds::Sample<T>& sample, node::WriterProgress& progress,
+                                          std::optional<std::uint64_t> step) const;
+
   model::DivePlaneModel nominal_model_;
   InvalidSamples invalid_;
+  // Received samples past the field checks: stamp not ahead of this host's clock beyond the skew bound,
+  // seq (and a state's step) moving forward per writer and vehicle (docs/wire-validation.md).
+  node::StampLimits stamp_limits_;
+  node::WireLimits state_limits_;
+  node::WriterProgress state_progress_, status_progress_, request_progress_;
   std::vector<WatchdogLane> lanes_;                        // in --vehicles order
   std::map<std::string, std::size_t, std::less<>> lane_index_;  // vehicle id -> lanes_ index
   std::vector<bool> lane_touched_;                         // a sample of that lane this cycle

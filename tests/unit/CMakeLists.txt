@@ -94,6 +94,8 @@ if(TARGET dive_node)
 
   # Wire validation of every received field (node/wire.hpp): pure functions on IDL samples.
   dive_add_gtest(wire_validation_test wire_validation_test.cpp LINK dive_node)
+  # seq and step moving forward per writer and vehicle (node/writer_progress.hpp), restarts as new writers.
+  dive_add_gtest(writer_progress_test writer_progress_test.cpp LINK dive_node)
 
   # The one table of mode and reason names (supervision/mode.hpp) against the IDL's enumerators.
   dive_add_gtest(mode_names_test mode_names_test.cpp LINK dive_node)
@@ -173,5 +175,18 @@ foreach(program dive-plant dive-autopilot dive-watchdog)
                      "-DEXPECT_MESSAGE=services.yaml: realtime.autopilot.priority: "
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_bad_config.cmake)
     set_tests_properties(config_bad_realtime_priority_exits_2_${program} PROPERTIES LABELS unit TIMEOUT 90)
+  endif()
+endforeach()
+
+# services.yaml wire.max_clock_skew_s outside its range stops every service that loads the service config.
+foreach(program dive-plant dive-autopilot dive-watchdog)
+  if(TARGET ${program})
+    add_test(NAME config_bad_clock_skew_exits_2_${program}
+             COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:${program}> -DARGS= -DCONFIG_SRC=${PROJECT_SOURCE_DIR}/config
+                     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/bad_config_clock_skew_${program} -DFILE=services.yaml
+                     "-DFIND=  max_clock_skew_s: 1.0" "-DREPLACE=  max_clock_skew_s: 0"
+                     "-DEXPECT_MESSAGE=services.yaml: wire.max_clock_skew_s: 0 s is out of range"
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_bad_config.cmake)
+    set_tests_properties(config_bad_clock_skew_exits_2_${program} PROPERTIES LABELS unit TIMEOUT 90)
   endif()
 endforeach()

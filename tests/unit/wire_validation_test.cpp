@@ -30,6 +30,23 @@ dive_VehicleState good_state() {
   return s;
 }
 
+// What a realtime plant at 50 Hz reports after 1000 s: step 50 000, one change of source.
+dive_PlantStatus good_plant_status() {
+  dive_PlantStatus p{};
+  put(p.vehicle_id, "sub-1");
+  put(p.command_source, "l1");
+  p.rate_hz = 50.0;
+  p.time_multiplier = 1.0;
+  p.step = 50000;
+  p.sim_time_s = 50000 * (1.0 / 50.0);  // as the plant computes it: step * dt
+  p.overruns = 3;
+  p.command_source_changes = 1;
+  p.source_changed_ns = 1'700'000'000'000'000'000;
+  p.source_changed_step = 1;
+  p.sensor_dropped = 50001;  // every measurement dropped: the most there can be
+  return p;
+}
+
 TEST(Utf8, AcceptsValidAndRefusesMalformed) {
   EXPECT_TRUE(valid_utf8(""));
   EXPECT_TRUE(valid_utf8("l1 backup"));
@@ -140,11 +157,126 @@ TEST(ReferenceAndStatusValidation, NonFiniteAndUnknownBitsRefused) {
   s.target_depth_m = kInf;
   EXPECT_NE(invalid_reason(s).find("target_depth_m"), std::string::npos);
 
-  dive_PlantStatus p{};
-  put(p.vehicle_id, "sub-1");
+  auto p = good_plant_status();
   EXPECT_EQ(invalid_reason(p), "");
   put(p.command_source, "\xFF\xFE");
   EXPECT_NE(invalid_reason(p).find("command_source"), std::string::npos);
+}
+
+TEST(PlantStatusValidation, EachBadFieldIsNamed) {
+  EXPECT_EQ(invalid_reason(good_plant_status()), "");
+  auto expect_bad = [](auto mutate, const char* field) {
+    auto p = good_plant_status();
+    mutate(p);
+    const auto why = invalid_reason(p);
+    EXPECT_NE(why.find(field), std::string::npos) << "got '" << why << "' for " << field;
+  };
+  // Outside what services.yaml can configure (plant.rate_hz [1, 1000] Hz, time_multiplier [0.01, 1000]).
+  expect_bad([](auto& p) { p.rate_hz = 0.0; }, "rate_hz");
+  expect_bad([](auto& p) { p.rate_hz = 0.5; }, "rate_hz");
+  expect_bad([](auto& p) { p.rate_hz = 1001.0; }, "rate_hz");
+  expect_bad([](auto& p) { p.rate_hz = kNaN; }, "rate_hz");
+  expect_bad([](auto& p) { p.time_multiplier = 0.0; }, "time_multiplier");
+  expect_bad([](auto& p) { p.time_multiplier = -1.0; }, "time_multiplier");
+  expect_bad([](auto& p) { p.time_multiplier = 2000.0; }, "time_multiplier");
+  expect_bad([](auto& p) { p.time_multiplier = kInf; }, "time_multiplier");
+  // 1000 s at 50 Hz is step 50 000: a status saying 1000.02 s (one step more) contradicts itself.
+  expect_bad([](auto& p) { p.sim_time_s = 1000.02; }, "sim_time_s");
+  expect_bad([](auto& p) { p.sim_time_s = -1.0; }, "sim_time_s");
+  expect_bad([](auto& p) { p.overruns = 50001; }, "overruns");
+  expect_bad([](auto& p) { p.lockstep = true; }, "overruns");  // lockstep has no deadline to overrun
+  expect_bad([](auto& p) { p.source_changed_step = 50001; }, "source_changed_step");
+  expect_bad([](auto& p) { p.sensor_dropped = 50002; }, "sensor_dropped");
+  expect_bad([](auto& p) { p.command_timed_out = true; }, "command_timed_out");
+  expect_bad([](auto& p) { p.source_changed_ns = 0; }, "command_source_changes");
+  expect_bad([](auto& p) { p.command_source_changes = 0; }, "command_source_changes");
+  expect_bad([](auto& p) { p.foreign_command_writers = 1; }, "foreign_command_writers");
+  expect_bad([](auto& p) { p.holding = true; }, "holding");
+  expect_bad([](auto& p) { p.watchdog_writers = 2; }, "watchdog_writers");
+  expect_bad([](auto& p) { std::memset(p.previous_command_source, 'x', sizeof p.previous_command_source); },
+             "previous_command_source");
+}
+
+TEST(PlantStatusValidation, WhatThePlantReportsIsValid) {
+  // A fresh plant: nothing stepped, nothing changed.
+  dive_PlantStatus fresh{};
+  put(fresh.vehicle_id, "sub-1");
+  fresh.rate_hz = 1000.0;
+  fresh.time_multiplier = 0.01;
+  EXPECT_EQ(invalid_reason(fresh), "");
+  // Lockstep at a hold point with the watchdog's two writers, a timed-out command and a foreign writer.
+  auto p = good_plant_status();
+  p.lockstep = true;
+  p.overruns = 0;
+  p.holding = true;
+  p.watchdog_writers = 2;
+  p.command_timed_out = true;
+  p.command_timeouts = 1;
+  p.commands_foreign = 1;
+  p.foreign_command_writers = 1;
+  EXPECT_EQ(invalid_reason(p), "");
+  // A day at 1000 Hz: step * (1 / rate) and step / rate differ by rounding only.
+  p.rate_hz = 1000.0;
+  p.step = 86'400'000;
+  p.sim_time_s = static_cast<double>(p.step) * (1.0 / 1000.0);
+  EXPECT_EQ(invalid_reason(p), "");
+}
+
+constexpr std::int64_t kNowNs = 1'700'000'000'000'000'000;  // the receiver's wall clock
+constexpr std::int64_t kSecondNs = 1'000'000'000;
+const StampLimits kSkew = stamp_limits(1.0);
+
+TEST(StampValidation, SkewBoundFromSeconds) {
+  EXPECT_EQ(stamp_limits(1.0).max_clock_skew_ns, kSecondNs);
+  EXPECT_EQ(stamp_limits(0.001).max_clock_skew_ns, 1'000'000);
+}
+
+TEST(StampValidation, FutureBeyondSkewRefusedWithinAcceptedPastAlwaysAccepted) {
+  dive_DepthReference r{};
+  r.stamp_ns = kNowNs + 2 * kSecondNs;  // a reference from 2 s in the future
+  const auto why = stamp_reason(r, kNowNs, kSkew);
+  EXPECT_NE(why.find("stamp_ns is 2.000 s ahead"), std::string::npos) << why;
+  r.stamp_ns = kNowNs + kSecondNs + 1;  // 1 ns beyond the bound
+  EXPECT_NE(stamp_reason(r, kNowNs, kSkew), "");
+  r.stamp_ns = kNowNs + kSecondNs;  // exactly at the bound: a clock 1 s ahead is tolerated
+  EXPECT_EQ(stamp_reason(r, kNowNs, kSkew), "");
+  r.stamp_ns = kNowNs + kSecondNs / 2;
+  EXPECT_EQ(stamp_reason(r, kNowNs, kSkew), "");
+  r.stamp_ns = kNowNs - 3600 * kSecondNs;  // an hour old: stale is the autopilot's verdict, not this one
+  EXPECT_EQ(stamp_reason(r, kNowNs, kSkew), "");
+  r.stamp_ns = 0;
+  EXPECT_EQ(stamp_reason(r, kNowNs, kSkew), "");
+  r.stamp_ns = -1;
+  EXPECT_NE(stamp_reason(r, kNowNs, kSkew).find("before the Unix epoch"), std::string::npos);
+}
+
+TEST(StampValidation, EveryTopicAndEveryWallClockField) {
+  const std::int64_t future = kNowNs + 5 * kSecondNs;
+  dive_VehicleState s{};
+  s.stamp_ns = future;
+  s.sim_time_s = 1e6;  // simulated time far ahead of wall time (lockstep): not a stamp, never refused here
+  EXPECT_NE(stamp_reason(s, kNowNs, kSkew), "");
+  dive_HydroplaneCommand c{};
+  c.stamp_ns = future;
+  EXPECT_NE(stamp_reason(c, kNowNs, kSkew), "");
+  dive_AutopilotStatus a{};
+  a.stamp_ns = future;
+  EXPECT_NE(stamp_reason(a, kNowNs, kSkew), "");
+  dive_OperatorRequest q{};
+  q.stamp_ns = future;
+  EXPECT_NE(stamp_reason(q, kNowNs, kSkew), "");
+  dive_SupervisorEvent e{};
+  e.stamp_ns = kNowNs;
+  e.since_ns = future;
+  EXPECT_NE(stamp_reason(e, kNowNs, kSkew).find("since_ns"), std::string::npos);
+  auto p = good_plant_status();
+  p.stamp_ns = kNowNs;
+  p.source_changed_ns = future;
+  EXPECT_NE(stamp_reason(p, kNowNs, kSkew).find("source_changed_ns"), std::string::npos);
+  p.source_changed_ns = 0;  // never changed
+  EXPECT_EQ(stamp_reason(p, kNowNs, kSkew), "");
+  s.stamp_ns = kNowNs;
+  EXPECT_EQ(stamp_reason(s, kNowNs, kSkew), "");
 }
 
 }  // namespace
