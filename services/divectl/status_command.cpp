@@ -84,7 +84,7 @@ int status_command(const node::CommonOptions& o, bool json) {
                                     kHistoryFirst, kHistoryQuiet, kHistoryCap);
   j["watchdog"] = ev ? supervisor_event_json(*ev, now) : nlohmann::json(nullptr);
   const auto ps = state ? newest_in_history(  // no plant: do not wait
-                              plant_status_reader, [&](const dive_PlantStatus& p) { return node::sanitized(p.vehicle_id) == o.vehicle_id; },
+                              plant_status_reader, [&](const dive_PlantStatus& p) { return node::invalid_reason(p).empty() && node::sanitized(p.vehicle_id) == o.vehicle_id; },
                               kHistoryFirst, kHistoryQuiet, kHistoryCap)
                         : std::nullopt;
   j["plant_status"] = ps ? plant_status_json(*ps, dds::wall_clock_ns()) : nlohmann::json(nullptr);  // taken after `now`
