@@ -55,6 +55,13 @@ profiles:
     lease_s: 1.0
     ownership: shared
 
+  divectl_state:               # divectl depth --wait's reader of the states: Ts and the peaks need every one
+    base: state
+    depth: 65536               # a reliable keep-last reader overwrites its oldest sample when its taker lags:
+                               # 22 min at 50 Hz, ~20 s of a lockstep plant at ~3000 steps/s. A whole divectl
+                               # process stalled for longer than the plant's writer_depth (1024 steps) loses
+                               # states at the writer instead; either loss is divectl's exit 4, never a bound
+
   command:                     # L1 autopilot -> plant (hydroplane commands)
     reliability: reliable
     max_blocking_s: 0.1
@@ -107,6 +114,10 @@ profiles:
     liveliness: automatic
     lease_s: 0.5    # the watchdog reads the autopilot's liveliness here (only it writes this topic)
     ownership: shared
+
+  divectl_status:              # divectl depth's reader of the autopilot status until the acknowledgement
+    base: autopilot_status
+    depth: 65536               # the acknowledging status is the manoeuvre's first step: a lost one is exit 4
 
   supervisor_event:            # watchdog -> everyone (mode changes with reason codes)
     reliability: reliable

@@ -7,8 +7,9 @@
 
 namespace dive::divectl {
 
-// Exit codes: 0 ok/settled, 1 timed out, 2 usage or bad value, 3 no autopilot (or watchdog) discovered.
-inline constexpr int kOk = 0, kTimedOut = 1, kUsage = 2, kNoAutopilot = 3;
+// Exit codes: 0 ok/settled, 1 timed out, 2 usage or bad value, 3 no autopilot (or watchdog) discovered,
+// 4 measurement incomplete (depth --wait lost states or statuses it needs: no figures are given).
+inline constexpr int kOk = 0, kTimedOut = 1, kUsage = 2, kNoAutopilot = 3, kIncomplete = 4;
 
 struct DepthArgs {
   double value = 0.0;      // in `unit`

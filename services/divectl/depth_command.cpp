@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "commands.hpp"
+#include "dds/qos_config.hpp"
 #include "dds/shutdown.hpp"
 #include "dds/strings.hpp"
 #include "dds/waitset.hpp"
@@ -21,7 +22,8 @@
 
 namespace dive::divectl {
 
-// States kept while waiting for the acknowledgement: 65 536 (22 min at 50 Hz, ~13 MB), not a DDS depth.
+// States kept while waiting for the acknowledgement: 65 536 (22 min at 50 Hz, ~13 MB), as deep as the
+// divectl_state reader (qos.yaml), so this queue never loses what the reader kept.
 constexpr std::size_t kStatesKeptBeforeAck = 65536;
 
 using Clock = std::chrono::steady_clock;
@@ -36,6 +38,17 @@ int depth_command(const node::CommonOptions& o, const DepthArgs& a) {
     return kUsage;
   }
   Session s(o);
+  // Both readers exist, and have each taken a first sample of this vehicle, before the request is written:
+  // a reader created just before the request is matched to the plant's and the autopilot's writers some
+  // steps later (measured by hand: states 252..256 of a realtime 50 Hz plant missed, the autopilot having
+  // answered at step 252), and a reader with no sample yet cannot tell a lost acknowledging status from the
+  // first one. From the first sample on, reliable delivery and the writers' sequence numbers say what is
+  // lost, and a loss is an error (kIncomplete), never a bound.
+  auto status_topic = dds::make_topic<dive_AutopilotStatus>(s.participant, s.qos);
+  std::optional<dds::Reader<dive_AutopilotStatus>> status_reader;
+  status_reader.emplace(s.participant, status_topic, dds::find_profile(s.qos, "divectl_status"));
+  const dds::Reader<dive_VehicleState> state_reader(s.participant, s.state_topic,
+                                                    dds::find_profile(s.qos, "divectl_state"));
   auto ref_topic = dds::make_topic<dive_DepthReference>(s.participant, s.qos);
   dds::Writer<dive_DepthReference> writer(s.participant, ref_topic, dds::profile_for<dive_DepthReference>(s.qos));
   const auto discovery = std::chrono::duration_cast<dds::Duration>(
@@ -45,32 +58,35 @@ int depth_command(const node::CommonOptions& o, const DepthArgs& a) {
               << cfg.cli.discovery_timeout_s << " s\n";
     return kNoAutopilot;
   }
-  auto status_topic = dds::make_topic<dive_AutopilotStatus>(s.participant, s.qos);
-  // As deep as the autopilot's status writer history, as the states below: a reader of 32 that falls
-  // behind a lockstep plant could lose the first acknowledging status (gaps counted in ack_statuses_missed).
-  // The CI failure of 2026-12-17 (Ts 117.78 s) was the state queue below, not this reader.
-  auto deep_status = dds::profile_for<dive_AutopilotStatus>(s.qos);
-  deep_status.history_depth = std::max(deep_status.history_depth, deep_status.writer_history_depth);
-  dds::Reader<dive_AutopilotStatus> status_reader(s.participant, status_topic, deep_status);
-  // The manoeuvre starts at the state the autopilot first answered with this request (its status's
-  // step), which a lockstep plant may publish many steps before the acknowledgement reaches us: the
-  // states are kept from before the request, in a reader as deep as the plant's writer history (what
-  // the plant itself keeps for a lagging reader), and the metrics start at that step, not at the first
-  // state read after the acknowledgement (which shortened Ts by the acknowledgement's latency).
-  auto deep_profile = dds::profile_for<dive_VehicleState>(s.qos);
-  deep_profile.history_depth = std::max(deep_profile.history_depth, deep_profile.writer_history_depth);
-  const dds::Reader<dive_VehicleState> state_reader(s.participant, s.state_topic, deep_profile);
-  std::deque<dive_VehicleState> since_request;  // this vehicle's states, oldest first
+  std::deque<dive_VehicleState> since_request;  // this vehicle's states from the first one read, oldest first
   const auto keep_states = [&] {
     for (auto batch = state_reader.take(256); !batch.empty(); batch = state_reader.take(256))
       for (const auto& st : batch) {
         if (node::sanitized(st.vehicle_id) != o.vehicle_id) continue;
         since_request.push_back(st);
-        // Bounded, but far beyond the reader's depth: until the acknowledgement is read the start step is
-        // unknown, and a lockstep plant under ASan may run more than 1024 steps past it before divectl reads it.
+        // Bounded as the reader: a state dropped here before the acknowledgement is read shows as a late
+        // start below (the first state kept is after the acknowledged step), so it is counted, not hidden.
         if (since_request.size() > kStatesKeptBeforeAck) since_request.pop_front();
       }
   };
+  std::optional<std::uint64_t> last_status_seq;  // of this vehicle's autopilot status, the last one read
+  const auto first_deadline = Clock::now() + discovery;
+  while ((!last_status_seq || (a.wait && since_request.empty())) && Clock::now() < first_deadline) {
+    status_reader->wait_for_data(std::chrono::milliseconds(100));
+    if (a.wait) keep_states();
+    for (const auto& st : status_reader->take(256))
+      if (node::sanitized(st.vehicle_id) == o.vehicle_id) last_status_seq = st.seq;
+  }
+  if (!last_status_seq) {
+    std::cerr << "divectl: the autopilot did not acknowledge vehicle '" << o.vehicle_id << "': no status of it on domain "
+              << o.domain << " within " << cfg.cli.discovery_timeout_s << " s (the request was not sent)\n";
+    return kNoAutopilot;
+  }
+  if (a.wait && since_request.empty()) {
+    std::cerr << "divectl: no state of vehicle '" << o.vehicle_id << "' from the plant on domain " << o.domain
+              << " within " << cfg.cli.discovery_timeout_s << " s (the request was not sent)\n";
+    return kNoAutopilot;
+  }
   dive_DepthReference ref{};
   dds::set_string(ref.vehicle_id, o.vehicle_id);
   ref.stamp_ns = dds::wall_clock_ns();
@@ -80,23 +96,20 @@ int depth_command(const node::CommonOptions& o, const DepthArgs& a) {
   writer.write(ref);
   // Other readers (watchdog, recorder) may match first: only the autopilot's status echoing this
   // request id proves it was received, so the writer (and its transient-local copy) stays until then.
+  // The first status echoing it carries the step the manoeuvre starts at; statuses lost before it (a gap
+  // in the sequence since the last one read) may have held an earlier acknowledgement.
   std::optional<std::uint64_t> ack_step;
-  // Statuses lost before the acknowledging one (sequence gaps; 1 if the first status read already
-  // acknowledges: an earlier one may be missing): the start step is then a late bound, said as such.
-  std::optional<std::uint64_t> last_status_seq;
   std::uint64_t ack_statuses_missed = 0;
   const auto ack_deadline = Clock::now() + discovery;
   while (!ack_step && Clock::now() < ack_deadline) {
-    status_reader.wait_for_data(std::chrono::milliseconds(100));
-    keep_states();
-    for (const auto& st : status_reader.take(256)) {
-      if (node::sanitized(st.vehicle_id) != o.vehicle_id) continue;
-      if (st.reference_request_id == ref.request_id && !ack_step) {
-        ack_step = st.step;
-        if (!last_status_seq) ack_statuses_missed = 1;
-        else if (st.seq > *last_status_seq + 1) ack_statuses_missed = st.seq - *last_status_seq - 1;
-      }
-      if (!ack_step) last_status_seq = st.seq;
+    status_reader->wait_for_data(std::chrono::milliseconds(100));
+    if (a.wait) keep_states();
+    for (const auto& st : status_reader->take(256)) {
+      if (node::sanitized(st.vehicle_id) != o.vehicle_id || ack_step) continue;
+      // A restarted autopilot numbers from 1 again: no gap to measure against the old writer's numbers.
+      if (st.seq > *last_status_seq + 1) ack_statuses_missed += st.seq - *last_status_seq - 1;
+      last_status_seq = st.seq;
+      if (st.reference_request_id == ref.request_id) ack_step = st.step;
       if (st.rejected_request_id == ref.request_id) {
         std::cerr << "divectl: the autopilot rejected the request: " << node::sanitized(st.last_reject_reason) << '\n';
         return kUsage;
@@ -107,7 +120,9 @@ int depth_command(const node::CommonOptions& o, const DepthArgs& a) {
     std::cerr << "divectl: the autopilot did not acknowledge the request within " << cfg.cli.discovery_timeout_s << " s\n";
     return kNoAutopilot;
   }
-  if (!a.json) std::cout << "requested depth " << target_m << " m (" << target_m * node::kFtPerM << " ft)\n";
+  status_reader.reset();  // not needed further: a --wait of minutes would only fill its history
+  // Flushed: whoever waits on this line (an operator behind a pipe, a script) learns of the acknowledgement now.
+  if (!a.json) std::cout << "requested depth " << target_m << " m (" << target_m * node::kFtPerM << " ft)" << std::endl;
   if (!a.wait) return kOk;
   // Metrics in the paper's units (ft, deg) from the state stream, time from the acknowledged step.
   const double target_ft = target_m * node::kFtPerM;
@@ -121,45 +136,69 @@ int depth_command(const node::CommonOptions& o, const DepthArgs& a) {
   const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(a.timeout_s));
   auto last_print = Clock::now();
   const double band_ft = std::max(cfg.cli.settle_band * std::abs(target_ft), cfg.cli.settle_band_min_m * node::kFtPerM);
-  // A reader that falls further behind than the plant's writer history (a lockstep plant on a loaded
-  // machine steps far faster than real time) loses states: their sequence numbers show the gap, and the
-  // metrics are then bounds (a missed excursion can only make Ts and the maxima larger), said as such.
-  std::optional<std::uint64_t> last_seq;
+  // A reader that falls further behind than its history (divectl_state in qos.yaml) loses states: their
+  // sequence numbers show the gap. Ts and the peaks would then be figures of a partial record, so none are
+  // given: the measurement ends at once with kIncomplete.
+  std::optional<std::uint64_t> last_seq, last_step;
   std::uint64_t missed = 0;
+  std::uint64_t first_missed_step = 0;
   const auto add_state = [&](const dive_VehicleState& st) {
-    if (t0 && last_seq && st.seq > *last_seq + 1) missed += st.seq - *last_seq - 1;
+    if (t0 && last_seq && st.seq > *last_seq + 1) {
+      if (missed == 0) first_missed_step = *last_step + 1;
+      missed += st.seq - *last_seq - 1;
+    }
     last_seq = st.seq;
     if (!t0) {
       if (st.step < *ack_step) return;  // flown before the request took effect
       if (st.step > *ack_step) {
-        std::cerr << "divectl: states " << *ack_step << ".." << st.step - 1
-                  << " were not received: the metrics start late\n";
-        missed += st.step - *ack_step;  // a late start only shortens Ts: the result is a bound
+        first_missed_step = *ack_step;
+        missed += st.step - *ack_step;
       }
       t0 = st.sim_time_s;
+    } else if (st.step <= *last_step) {
+      return;  // a lockstep plant's republished step (same state, a new sample)
     }
-    if (st.sim_time_s < now_sim) return;  // a republished step
+    last_step = st.step;
     now_sim = st.sim_time_s;
     const double t = st.sim_time_s - *t0, h_ft = st.depth_m * node::kFtPerM;
     metrics.add(t, h_ft, target_ft, st.pitch_rad * kDegPerRad, st.bow_applied_rad * kDegPerRad,
                 st.stern_applied_rad * kDegPerRad);
     if (std::abs(h_ft - target_ft) > band_ft) last_outside = t;
   };
+  const auto incomplete = [&] {
+    if (a.json)
+      std::cout << nlohmann::json{{"settled", false}, {"complete", false}, {"target_depth_m", target_m},
+                                  {"states_missed", missed}, {"first_missed_step", first_missed_step},
+                                  {"ack_statuses_missed", ack_statuses_missed}}.dump()
+                << '\n';
+    if (ack_statuses_missed > 0)
+      std::cerr << "divectl: " << ack_statuses_missed << " autopilot statuses before the acknowledgement were not "
+                << "received: the manoeuvre's first step is unknown\n";
+    if (missed > 0)
+      std::cerr << "divectl: " << missed << " states from step " << first_missed_step << " on were not received "
+                << "(the reader fell behind the plant)\n";
+    std::cerr << "divectl: measurement incomplete: no settling time or peaks (the vehicle still flies to "
+              << target_m << " m)\n";
+    return kIncomplete;
+  };
+  if (ack_statuses_missed > 0) return incomplete();
   for (const auto& st : since_request) add_state(st);
   since_request.clear();
+  if (missed > 0) return incomplete();
   while (Clock::now() < deadline && !shutdown.requested()) {
     ws.wait(std::chrono::milliseconds(200));
     keep_states();
     for (const auto& st : since_request) add_state(st);
     since_request.clear();
+    if (missed > 0) return incomplete();
     const double t = t0 ? now_sim - *t0 : 0.0;
     if (t0 && t - last_outside >= cfg.cli.settle_hold_s) {
       const auto m = metrics.finish(t, cfg.cli.settle_hold_s);
       if (a.json) {
-        std::cout << nlohmann::json{{"settled", true}, {"settling_time_s", m.settling_time_s},
+        std::cout << nlohmann::json{{"settled", true}, {"complete", true}, {"settling_time_s", m.settling_time_s},
                                     {"max_bow_deg", m.max_bow_deg}, {"max_stern_deg", m.max_stern_deg},
                                     {"max_pitch_deg", m.max_pitch_deg}, {"final_depth_m", m.final_depth_ft * node::kMPerFt},
-                                    {"target_depth_m", target_m}, {"states_missed", missed},
+                                    {"target_depth_m", target_m}, {"start_step", *ack_step}, {"states_missed", missed},
                                     {"ack_statuses_missed", ack_statuses_missed}}.dump()
                   << '\n';
       } else {
@@ -167,12 +206,6 @@ int depth_command(const node::CommonOptions& o, const DepthArgs& a) {
                     m.final_depth_ft * node::kMPerFt, m.settling_time_s, m.max_bow_deg, m.max_stern_deg,
                     m.max_pitch_deg);
       }
-      if (ack_statuses_missed > 0)
-        std::cerr << "divectl: " << ack_statuses_missed << " autopilot statuses before the acknowledgement were not "
-                  << "received: the start may be late, the settling time is a lower bound\n";
-      if (missed > 0)
-        std::cerr << "divectl: " << missed << " states were not received (the reader fell behind the plant): the "
-                  << "settling time and maxima are lower bounds\n";
       return kOk;
     }
     if (!a.json && Clock::now() - last_print > std::chrono::seconds(1)) {

@@ -1,5 +1,5 @@
 // divectl: the operator's CLI. Exit codes: 0 ok/settled, 1 timed out, 2 usage or bad value,
-// 3 no autopilot discovered. Global options (--domain, --config, ...) go before or after the subcommand.
+// 3 no autopilot discovered, 4 measurement incomplete (depth --wait lost a sample it needs). Global options (--domain, --config, ...) go before or after the subcommand.
 //   divectl depth 30 [--unit ft|m] [--wait] [--timeout-s 300] [--json]
 //   divectl watch [--once] [--json] [--rate-hz N] [--autopilot]
 //   divectl watch --fleet [--vehicles LIST] [--duration-s S] [--json] [--rate-hz N]
@@ -21,6 +21,10 @@ int main(int argc, char** argv) {
   dive::node::CommonOptions common;
   common.log_level = "warn";  // before add_common_options: --help shows the default divectl uses
   dive::node::add_common_options(app, common);
+  // After add_common_options (which sets the environment footer), before the subcommands (which copy it).
+  app.footer("Exit codes: 0 settled or acknowledged, 1 timed out, 2 usage error or bad value, 3 no autopilot\n"
+             "discovered or acknowledging, 4 measurement incomplete (depth --wait lost a state or status it needs:\n"
+             "no figures are given)\n" + app.get_footer());
 
   ctl::DepthArgs depth;
   ctl::WatchArgs watch;

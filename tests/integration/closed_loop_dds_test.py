@@ -56,7 +56,10 @@ def expect_table3(result, stern_tolerance=None):
     assert result.returncode == 0, f"divectl rc {result.returncode}: {result.stderr}"
     m = json.loads(result.stdout.strip().splitlines()[-1])
     print(json.dumps(m))
-    assert m["settled"]
+    assert m["settled"] and m["complete"], m
+    # Every state and status of the manoeuvre was received (divectl exits 4 otherwise): the figures are
+    # judged two-sided, a low one fails as a high one does.
+    assert m["states_missed"] == 0 and m["ack_statuses_missed"] == 0, m
     tolerance = {"max_stern_deg": stern_tolerance} if stern_tolerance else None
     for key, got, want, dev, limit, ok in paper.table3_deviations(m, 10, tolerance):
         assert ok, f"{key}: {got} vs the paper's {want} (limit {limit * 100:.1f} %): {m}"

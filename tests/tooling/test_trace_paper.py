@@ -73,22 +73,17 @@ def test_a_header_without_table3_is_an_error():
         paper.table3_rows("const double t1[][5] = {{1, 2, 3, 4, 5}};")
 
 
-def test_a_result_with_missed_states_is_held_as_lower_bounds():
-    # divectl lost states (states_missed): Ts and the peaks can only be larger than reported, so a low
-    # value passes and a value above the paper's limit still fails.
-    short = {"settling_time_s": 117.4, "max_bow_deg": 9.0, "max_stern_deg": 1.2490, "states_missed": 120}
-    assert all(row[-1] for row in paper.table3_deviations(short))
-    assert not all(row[-1] for row in paper.table3_deviations(dict(short, states_missed=0)))
-    long = dict(short, settling_time_s=120.2985 * 1.01)
-    assert [row[0] for row in paper.table3_deviations(long) if not row[-1]] == ["settling_time_s"]
+def test_a_low_value_fails_as_a_high_one_does():
+    # Two-sided: a settling time or peak below the paper's by more than the limit fails like one above it.
+    low = {"settling_time_s": 120.2985 * 0.99, "max_bow_deg": 9.6232 * 0.97, "max_stern_deg": 1.2490}
+    assert [row[0] for row in paper.table3_deviations(low) if not row[-1]] == ["settling_time_s", "max_bow_deg"]
 
 
-def test_a_result_whose_acknowledgement_may_be_late_is_held_as_a_lower_bound():
-    # divectl lost autopilot statuses before the acknowledging one: the start step may be late, which can
-    # only shorten Ts (CI 2026-12-17 under ASan: 117.78 s against 120.2985 s). Above the limit still fails.
-    late = {"settling_time_s": 117.78, "max_bow_deg": 9.6026, "max_stern_deg": 1.2460, "states_missed": 0,
-            "ack_statuses_missed": 126}
-    assert all(row[-1] for row in paper.table3_deviations(late))
-    assert not all(row[-1] for row in paper.table3_deviations(dict(late, ack_statuses_missed=0)))
-    long = dict(late, settling_time_s=120.2985 * 1.01)
-    assert [row[0] for row in paper.table3_deviations(long) if not row[-1]] == ["settling_time_s"]
+@pytest.mark.parametrize("lost", [{"states_missed": 120}, {"ack_statuses_missed": 1}, {"complete": False}])
+def test_a_measurement_that_lost_data_is_refused(lost):
+    # divectl lost a state or a status before the acknowledgement (its exit 4): not a bound, no verdict.
+    within = {"settling_time_s": 120.24, "max_bow_deg": 9.6026, "max_stern_deg": 1.2460,
+              "states_missed": 0, "ack_statuses_missed": 0}
+    assert all(row[-1] for row in paper.table3_deviations(within))
+    with pytest.raises(ValueError, match="incomplete"):
+        paper.table3_deviations(dict(within, **lost))

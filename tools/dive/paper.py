@@ -34,19 +34,21 @@ def table3(depth_ft=10.0):
 
 def table3_deviations(result, depth_ft=10.0, tolerance=None):
     """[(key, got, paper, relative deviation, limit, within)] of a `divectl depth --wait --json` result
-    against the paper's row; tolerance overrides per key (a loaded realtime run's stern, say).
+    against the paper's row, two-sided (|deviation| <= limit); tolerance overrides per key (a loaded
+    realtime run's stern, say).
 
-    A result with states_missed > 0 (divectl's reader fell behind a lockstep plant and lost states) holds
-    lower bounds: a lost state can only hide a later exit from the band or a larger peak. Each value must
-    then not exceed the paper's by more than the limit; how far below it is says nothing. So does one with
-    ack_statuses_missed > 0 (statuses lost before the acknowledging one: the start step may be late, which
-    only shortens Ts)."""
+    Only a complete measurement is judged: divectl exits 4 with "complete": false and no figures when it
+    lost a state or an autopilot status it needed, and a result that says it lost any is refused here
+    (ValueError) rather than read as bounds: a loss in lockstep is a bug to find, and a caller in realtime
+    retries the manoeuvre or fails."""
+    lost = {k: result.get(k, 0) for k in ("states_missed", "ack_statuses_missed")}
+    if result.get("complete") is False or any(lost.values()):
+        raise ValueError(f"an incomplete divectl measurement cannot be judged against the paper: {result}")
     paper, limits = table3(depth_ft), dict(TOLERANCE, **(tolerance or {}))
-    bounds_only = result.get("states_missed", 0) > 0 or result.get("ack_statuses_missed", 0) > 0
     out = []
     for key, limit in limits.items():
         got = result.get(key)
         dev = None if got is None else (got - paper[key]) / paper[key]
-        within = dev is not None and (dev <= limit if bounds_only else abs(dev) <= limit)
+        within = dev is not None and abs(dev) <= limit
         out.append((key, got, paper[key], dev, limit, within))
     return out
