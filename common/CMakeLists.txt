@@ -6,6 +6,7 @@ add_library(dive_core
   model/world.cpp
   control/lyapunov.cpp
   control/command_generator.cpp
+  control/landing_reference.cpp
   control/l1_autopilot.cpp
   control/backup_controller.cpp
   control/depth_autopilot.cpp

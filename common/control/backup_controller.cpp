@@ -22,7 +22,8 @@ std::string BackupParams::validate() const {
 }
 
 BackupController::BackupController(const BackupParams& p, const model::DivePlaneModel& nominal)
-    : p_(p), reference_(p.reference) {
+    : p_(p), reference_(p.reference),
+      landing_(reference_.matrix(), Eigen::RowVector4d(1, 0, 0, 0)) {
   // Continuous model in (w, theta, Q, h): the plant's linearisation plus h' = w - U0 theta.
   Eigen::Matrix4d a = Eigen::Matrix4d::Zero();
   const Eigen::Matrix3d free = nominal.linearised_free_dynamics();
@@ -58,8 +59,15 @@ BackupController::BackupController(const BackupParams& p, const model::DivePlane
   k_ = (r + bd.transpose() * pm * bd).ldlt().solve(bd.transpose() * pm * ad);
 }
 
-void BackupController::track_from(const model::PlantState& s, double depth_rate_ftps) {
-  reference_.reset(s.depth_ft, depth_rate_ftps);
+void BackupController::track_from(const model::PlantState& s, double depth_rate_ftps, double target_ft) {
+  if (!(std::isfinite(s.depth_ft) && std::isfinite(depth_rate_ftps) && std::isfinite(target_ft))) {
+    reference_.reset(s.depth_ft, depth_rate_ftps);
+    return;
+  }
+  constexpr Eigen::Index kAcceleration = 2;
+  const double braking =
+      landing_.solve(Eigen::Vector4d(s.depth_ft - target_ft, depth_rate_ftps, 0.0, 0.0), kAcceleration, 0.0);
+  reference_.reset(s.depth_ft, depth_rate_ftps, braking);
 }
 
 model::PlaneAngles BackupController::update(const model::PlantState& s, double target_ft, double dt_s) {

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "control/command_generator.hpp"
+#include "control/landing_reference.hpp"
 #include "model/dive_plane_model.hpp"
 #include "model/plant_params.hpp"
 #include "model/units.hpp"
@@ -29,8 +30,9 @@ class BackupController {
  public:
   BackupController(const BackupParams& p, const model::DivePlaneModel& nominal);
 
-  // Restarts the reference at the vehicle's depth and depth rate (bumpless take-over).
-  void track_from(const model::PlantState& s, double depth_rate_ftps);
+  // Restarts the reference at the vehicle's depth and depth rate (bumpless take-over), braking as much
+  // as it takes to settle on target_ft without crossing it (landing_reference.hpp).
+  void track_from(const model::PlantState& s, double depth_rate_ftps, double target_ft);
   // Advances the reference toward target_ft and returns the saturated planes (rad).
   model::PlaneAngles update(const model::PlantState& s, double target_ft, double dt_s);
   [[nodiscard]] double reference_ft() const { return reference_.reference(); }
@@ -40,6 +42,7 @@ class BackupController {
   BackupParams p_;
   Eigen::Matrix<double, 2, 4> k_;  // u = -K (w, theta, Q, h - h_ref)
   CommandGenerator reference_;
+  LandingReference landing_;  // on the reference's filter: its initial acceleration is the free coordinate
 };
 
 }  // namespace dive::control

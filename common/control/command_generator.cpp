@@ -63,6 +63,8 @@ double CommandGenerator::step(double target, double dt_s) {
   return state_(0);
 }
 
-void CommandGenerator::reset(double depth, double rate) { state_ = Eigen::Vector4d(depth, rate, 0, 0); }
+void CommandGenerator::reset(double depth, double rate, double acceleration) {
+  state_ = Eigen::Vector4d(depth, rate, acceleration, 0);
+}
 
 }  // namespace dive::control

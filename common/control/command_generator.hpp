@@ -24,8 +24,12 @@ class CommandGenerator {
   double step(double target, double dt_s);
   [[nodiscard]] double reference() const { return state_(0); }
   [[nodiscard]] double reference_rate() const { return state_(1); }
-  // Restarts at `depth` moving at `rate` (bumpless start from the vehicle's current motion).
-  void reset(double depth, double rate = 0.0);
+  // Restarts at `depth` moving at `rate` (bumpless start from the vehicle's current motion), with the
+  // reference accelerating at `acceleration` (a landing_reference.hpp braking) and no jerk.
+  void reset(double depth, double rate = 0.0, double acceleration = 0.0);
+  // The filter in error coordinates (hr - h*, hr', hr'', hr'''): x' = A x with the target held.
+  [[nodiscard]] const Eigen::Matrix4d& matrix() const { return a_; }
+
   // Largest |hr'| in the reference's units per second; 0 = no limit. Non-finite or negative: no limit
   // is not a safe reading, so callers validate first (the autopilot's reference gate does).
   void set_max_rate(double max_rate_per_s) { max_rate_per_s_ = max_rate_per_s; }

@@ -12,9 +12,33 @@ model::PlaneAngles planes_from_deg(const Vector2& command_deg) {
   return {command_deg(0) * kRadPerDeg, command_deg(1) * kRadPerDeg};
 }
 
+namespace {
+constexpr Eigen::Index kGeneratorStates = 4, kReferenceModelStates = 2;
+using Matrix6 = Eigen::Matrix<double, kGeneratorStates + kReferenceModelStates, kGeneratorStates + kReferenceModelStates>;
+using Vector6 = Eigen::Matrix<double, kGeneratorStates + kReferenceModelStates, 1>;
+
+// The command generator's output hr driving the law's depth reference model
+// h'' = -2 zeta w h' - w^2 (h - hr), in error coordinates (the target is the origin).
+Matrix6 generator_then_reference_model(const Eigen::Matrix4d& generator, const L1Params& law) {
+  const double w = law.omega1_radps, zeta = law.zeta1;
+  Matrix6 a = Matrix6::Zero();
+  a.topLeftCorner<kGeneratorStates, kGeneratorStates>() = generator;
+  a(4, 5) = 1.0;
+  a(5, 0) = w * w;
+  a(5, 4) = -w * w;
+  a(5, 5) = -2.0 * zeta * w;
+  return a;
+}
+Eigen::RowVectorXd depth_of_reference_model() {
+  Eigen::RowVectorXd c = Eigen::RowVectorXd::Zero(kGeneratorStates + kReferenceModelStates);
+  c(kGeneratorStates) = 1.0;
+  return c;
+}
+}  // namespace
+
 DepthAutopilot::DepthAutopilot(const DepthAutopilotParams& p, const Eigen::Matrix2d& design_input_deg)
     : p_(p), law_(p.law, design_input_deg), generator_(p.command), estimator_(p.estimator, model::DivePlaneModel(p.nominal_plant), p.speed_ftps),
-      clock_(p.clock) {}
+      clock_(p.clock), landing_(generator_then_reference_model(generator_.matrix(), p.law), depth_of_reference_model()) {}
 
 void DepthAutopilot::set_target(double target_ft, double max_rate_ftps) {
   target_ft_ = target_ft;
@@ -25,8 +49,20 @@ void DepthAutopilot::set_target(double target_ft, double max_rate_ftps) {
 void DepthAutopilot::initialise(const Vector4& x, const model::PlaneAngles& applied) {
   law_.reset(x);
   law_.set_command(Vector2(applied.bow_rad, applied.stern_rad) / kRadPerDeg);
-  generator_.reset(x(0));
   if (!target_ft_) target_ft_ = x(0);
+  restart_reference(x);
+}
+
+void DepthAutopilot::restart_reference(const Vector4& x) {
+  const double depth_ft = x(0), rate_ftps = x(2), target_ft = *target_ft_;
+  const double preferred_ft = depth_ft + 2.0 * p_.law.zeta1 * rate_ftps / p_.law.omega1_radps;
+  Vector6 start;
+  start << 0.0, rate_ftps, 0.0, 0.0, depth_ft - target_ft, rate_ftps;
+  constexpr Eigen::Index kReferenceDepth = 0;
+  const double preferred_offset_ft = preferred_ft - target_ft;
+  const double offset_ft = landing_.solve(start, kReferenceDepth, preferred_offset_ft);
+  // The preferred value itself when it lands (no round trip through the offset: bit-identical).
+  generator_.reset(offset_ft == preferred_offset_ft ? preferred_ft : target_ft + offset_ft, rate_ftps);
 }
 
 DepthAutopilot::Output DepthAutopilot::update(const Sample& sample) {
@@ -50,9 +86,8 @@ DepthAutopilot::Output DepthAutopilot::update(const Sample& sample) {
   } else if (tick.verdict == Verdict::Step) {
     if (tracking_) {
       law_.set_command(Vector2(sample.applied.bow_rad, sample.applied.stern_rad) / kRadPerDeg);
-      // h_r = h + 2 zeta h'/omega makes the reference model ask for no acceleration at the
-      // vehicle's current motion, so the law agrees with the planes it is handed.
-      generator_.reset(x(0) + 2.0 * p_.law.zeta1 * x(2) / p_.law.omega1_radps, x(2));
+      // The law agrees with the planes it is handed, and takes them over on a course to the target.
+      restart_reference(x);
     }
     reference_ft = generator_.reference();
     // The generator steps first: it needs nothing of the law, so its serial RK4 overlaps the law's in

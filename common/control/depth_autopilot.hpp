@@ -7,8 +7,9 @@
 // Pure: a sample (state, its sim time, the applied planes) in, a command out; no DDS, clock or log.
 //
 // The sample clock's verdicts (control/sample_clock.hpp):
-//   First / Reset: initialise the law and generator at the measurement, start from the applied
-//                  planes (bumpless); a reset is a new vehicle time (a restarted plant), the mission stays
+//   First / Reset: initialise the law at the measurement and the generator at the vehicle's depth and
+//                  depth rate (restart_reference), start from the applied planes (bumpless); a reset is a
+//                  new vehicle time (a restarted plant), the mission stays
 //   Step:          integrate over dt; while tracking the applied planes (the watchdog's backup drives),
 //                  the law and generator follow the vehicle so that handing the planes back is bumpless
 //   Repeat / Gap:  answer with the held command, integrate nothing (a gap restarts the estimator; a
@@ -16,6 +17,7 @@
 #include <optional>
 
 #include "control/command_generator.hpp"
+#include "control/landing_reference.hpp"
 #include "control/l1_autopilot.hpp"
 #include "control/sample_clock.hpp"
 #include "control/state_estimator.hpp"
@@ -71,12 +73,18 @@ class DepthAutopilot {
 
  private:
   void initialise(const Vector4& x, const model::PlaneAngles& applied);
+  // Restarts the generator where the vehicle is and moves: h_r = h + 2 zeta h' / omega asks the law's
+  // reference model for no acceleration at the current motion, unless its response from there would run
+  // through the target; then h_r stands back as far as it takes to land on it (landing_reference.hpp, on
+  // the generator followed by the reference model).
+  void restart_reference(const Vector4& x);
 
   DepthAutopilotParams p_;
   L1Autopilot law_;
   CommandGenerator generator_;
   StateEstimator estimator_;
   SampleClock clock_;
+  LandingReference landing_;  // generator (hr - h*, hr', hr'', hr''') then reference model (h - h*, h')
   std::optional<double> target_ft_;  // none until a mission or the first sample (then: hold depth)
   std::optional<Vector4> last_x_;    // the last state the law saw (estimated)
   bool tracking_ = false;

@@ -39,7 +39,7 @@ model::PlaneAngles BatchWatchdog::on_state(const VehicleReport& v, bool nominal)
   const double depth_m = model::m_from_ft(v.state.depth_ft);
   if (!target_ft_) target_ft_ = v.state.depth_ft;
   // First sample: the backup holds where the vehicle is; NOMINAL: slaved to it for a bumpless take-over.
-  if (tick.verdict == Verdict::First || nominal) backup_.track_from(v.state, rate_ft);
+  if (tick.verdict == Verdict::First || nominal) backup_.track_from(v.state, rate_ft, *target_ft_);
   const model::PlaneAngles u = backup_.update(v.state, *target_ft_, tick.dt_s);
   // Reference-model envelope on the autopilot's own reference h_r, only while it drives.
   if (nominal && last_status_ && tick.verdict == Verdict::Step) {

@@ -47,7 +47,7 @@ class LqrPilot {
       : lqr_(cfg.backup, plant), target_ft_(cfg.scenario.target_depth_ft), speed_ftps_(cfg.plant.speed_ftps) {}
   Answer update(const model::PlantState& measured, double t) {
     double dt = 0.0;
-    if (!last_t_) lqr_.track_from(measured, controller_state(measured, speed_ftps_)(2));
+    if (!last_t_) lqr_.track_from(measured, controller_state(measured, speed_ftps_)(2), target_ft_);
     else dt = t - *last_t_;
     last_t_ = t;
     const model::PlaneAngles u = lqr_.update(measured, target_ft_, dt);

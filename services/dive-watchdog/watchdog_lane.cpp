@@ -179,9 +179,9 @@ bool WatchdogLane::on_state(const dive_VehicleState& s, double awake_s) {
   const double rate_ft = s.depth_rate_mps * node::kFtPerM;
   if (!target_ft_) target_ft_ = ps.depth_ft;
   // First sample or a new vehicle time: the backup holds where the vehicle is.
-  if (tick.verdict == Verdict::First || tick.verdict == Verdict::Reset) backup_.track_from(ps, rate_ft);
+  if (tick.verdict == Verdict::First || tick.verdict == Verdict::Reset) backup_.track_from(ps, rate_ft, *target_ft_);
   // Backup: slaved to the vehicle while the autopilot drives, so a take-over starts from here.
-  if (nominal) backup_.track_from(ps, rate_ft);
+  if (nominal) backup_.track_from(ps, rate_ft, *target_ft_);
   const auto u = backup_.update(ps, *target_ft_, dt);
   // Reference-model envelope on the autopilot's own reference h_r.
   if (nominal && last_status_ && tick.verdict == Verdict::Step) {

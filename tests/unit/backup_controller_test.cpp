@@ -12,7 +12,7 @@ TEST(BackupController, TakesTheVehicleFrom10To30FtWithSmallPitch) {
   control::BackupController backup(control::BackupParams{}, plant);
   model::PlantState s{};
   s.depth_ft = 10.0;
-  backup.track_from(s, 0.0);
+  backup.track_from(s, 0.0, 30.0);
   double max_pitch = 0.0, max_lag = 0.0;
   for (int k = 0; k < 30000; ++k) {  // 600 s at 20 ms
     const auto u = backup.update(s, 30.0, 0.02);
@@ -32,7 +32,7 @@ TEST(BackupController, ClosedLoopIsStable) {
   const model::DivePlaneModel plant(model::PlantParams{});
   control::BackupController backup(control::BackupParams{}, plant);
   model::PlantState s{0.3, 0.02, 0.001, 50.0};
-  backup.track_from({0, 0, 0, 50.0}, 0.0);
+  backup.track_from({0, 0, 0, 50.0}, 0.0, 50.0);
   for (int k = 0; k < 20000; ++k) s = plant.step_rk4(s, backup.update(s, 50.0, 0.02), {}, 0.02);
   EXPECT_NEAR(s.pitch_rad, 0.0, 1e-6);
   EXPECT_NEAR(s.depth_ft, 50.0, 1e-3);
@@ -52,7 +52,7 @@ TEST(BackupController, PlanesSaturateAtTheGivenPlaneLimit) {
   control::BackupParams p;
   p.plane_limit_rad = 10.0 * M_PI / 180.0;
   control::BackupController backup(p, plant);
-  backup.track_from({0, 0, 0, 0.0}, 0.0);
+  backup.track_from({0, 0, 0, 0.0}, 0.0, 0.0);
   const auto u = backup.update({0, 0, 0, 50.0}, 0.0, 0.02);
   EXPECT_DOUBLE_EQ(std::abs(u.bow_rad), p.plane_limit_rad);
   EXPECT_DOUBLE_EQ(std::abs(u.stern_rad), p.plane_limit_rad);
