@@ -188,7 +188,6 @@ std::string plant_counters_reason(const dive_PlantStatus& p) {
   // One measurement at start and one after each step: no more can have been dropped.
   if (p.sensor_dropped > p.step + 1)
     return fmt::format("sensor_dropped {} beyond the step + 1 = {} measurements", u(p.sensor_dropped), u(p.step + 1));
-  if (p.command_timed_out && p.command_timeouts == 0) return "command_timed_out without a command_timeouts counted";
   if ((p.command_source_changes == 0) != (p.source_changed_ns == 0))
     return fmt::format("command_source_changes {} with source_changed_ns {} (0 exactly when it never changed)",
                        u(p.command_source_changes), p.source_changed_ns);

@@ -81,8 +81,9 @@ std::string invalid_reason(const dive_OperatorRequest& r);
 // PlantStatus is also checked against the plant's own rules: rate_hz and time_multiplier inside the
 // ranges services.yaml allows (node/service_config.hpp), sim_time_s = step / rate_hz, and counters that
 // the plant's definitions bound (overruns and source_changed_step not beyond step, sensor_dropped not
-// beyond the step + 1 measurements taken, a timed-out command implies a timeout counted, a source change
-// counted exactly when its stamp is set, holding and watchdog_writers only in lockstep, no overrun there).
+// beyond the step + 1 measurements taken, a source change counted exactly when its stamp is set, holding
+// and watchdog_writers only in lockstep, no overrun there). command_timed_out is not tied to
+// command_timeouts: a plant that never had a command is timed out with none counted.
 std::string invalid_reason(const dive_PlantStatus& p);
 
 // Stamps. Every time on the wire -- stamp_ns of every topic, SupervisorEvent.since_ns and

@@ -187,7 +187,6 @@ TEST(PlantStatusValidation, EachBadFieldIsNamed) {
   expect_bad([](auto& p) { p.lockstep = true; }, "overruns");  // lockstep has no deadline to overrun
   expect_bad([](auto& p) { p.source_changed_step = 50001; }, "source_changed_step");
   expect_bad([](auto& p) { p.sensor_dropped = 50002; }, "sensor_dropped");
-  expect_bad([](auto& p) { p.command_timed_out = true; }, "command_timed_out");
   expect_bad([](auto& p) { p.source_changed_ns = 0; }, "command_source_changes");
   expect_bad([](auto& p) { p.command_source_changes = 0; }, "command_source_changes");
   expect_bad([](auto& p) { p.foreign_command_writers = 1; }, "foreign_command_writers");
@@ -210,8 +209,7 @@ TEST(PlantStatusValidation, WhatThePlantReportsIsValid) {
   p.overruns = 0;
   p.holding = true;
   p.watchdog_writers = 2;
-  p.command_timed_out = true;
-  p.command_timeouts = 1;
+  p.command_timed_out = true;  // a plant that never had a command is timed out with no timeout counted
   p.commands_foreign = 1;
   p.foreign_command_writers = 1;
   EXPECT_EQ(invalid_reason(p), "");
