@@ -96,7 +96,7 @@ bool AutopilotLane::on_state(const dive_VehicleState& s, std::int64_t now_ns) {
   cmd_.step = s.step;
   cmd_.bow_rad = out.command.bow_rad;
   cmd_.stern_rad = out.command.stern_rad;
-  cmd_.seq = ++command_seq_;
+  cmd_.seq = commands_written_ + 1;  // numbered among the commands written (command_written)
   cmd_.stamp_ns = now_ns;
   fill_status(s);
   return true;
@@ -105,7 +105,7 @@ bool AutopilotLane::on_state(const dive_VehicleState& s, std::int64_t now_ns) {
 void AutopilotLane::fill_status(const dive_VehicleState& s) {
   const auto& ls = autopilot_.law_status();
   st_.step = s.step;
-  st_.seq = ++status_seq_;
+  st_.seq = statuses_written_ + 1;
   st_.stamp_ns = cmd_.stamp_ns;
   for (int i = 0; i < 2; ++i) {
     st_.omega_hat[i] = ls.omega_hat(i);

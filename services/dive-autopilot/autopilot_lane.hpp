@@ -33,6 +33,10 @@ class AutopilotLane {
   bool on_state(const dive_VehicleState& s, std::int64_t now_ns);
   [[nodiscard]] const dive_HydroplaneCommand& command() const noexcept { return cmd_; }
   [[nodiscard]] const dive_AutopilotStatus& status() const noexcept { return st_; }
+  // Each writer numbers only the samples it wrote (seq 1, 2, ...): the node reports each successful write,
+  // so a failed one leaves no gap a recorder would count as lost.
+  void command_written() noexcept { ++commands_written_; }
+  void status_written() noexcept { ++statuses_written_; }
 
   [[nodiscard]] std::uint32_t rejected() const noexcept { return rejected_; }
   [[nodiscard]] std::uint64_t invalid_samples() const noexcept { return invalid_samples_; }
@@ -52,7 +56,7 @@ class AutopilotLane {
   std::uint32_t rejected_ = 0;
   std::uint64_t last_request_id_ = 0, rejected_request_id_ = 0;
   std::string last_reject_;
-  std::uint64_t command_seq_ = 0, status_seq_ = 0, invalid_samples_ = 0;
+  std::uint64_t commands_written_ = 0, statuses_written_ = 0, invalid_samples_ = 0;
   dive_HydroplaneCommand cmd_{};
   dive_AutopilotStatus st_{};
 };

@@ -142,11 +142,15 @@ void AutopilotNode::take_states_locked() {
   const auto rc = states_.take_each(state_reader_.handle(), [&](const dive_VehicleState& s) {
     auto* lane = lane_for(s.vehicle_id, sizeof s.vehicle_id);
     if (lane == nullptr || !lane->on_state(s, dds::wall_clock_ns())) return;
-    if (const auto w = command_writer_.try_write(lane->command()); w)
+    if (const auto w = command_writer_.try_write(lane->command()); w) {
+      lane->command_written();
       answered_.store(true, std::memory_order_relaxed);
-    else
+    } else {
       count_write_failure(w, "dive/hydroplane_command", *lane);
-    if (const auto w = status_writer_.try_write(lane->status()); !w)
+    }
+    if (const auto w = status_writer_.try_write(lane->status()); w)
+      lane->status_written();
+    else
       count_write_failure(w, "dive/autopilot_status", *lane);
   });
   if (rc < 0) count_take_error(rc, "dive/vehicle_state");

@@ -54,7 +54,7 @@ const dive_VehicleState* PlantLane::measured_state(std::int64_t stamp_ns, Clock:
 }
 
 const dive_VehicleState& PlantLane::resent_state(std::int64_t stamp_ns, Clock::time_point now) {
-  out_.seq = ++seq_;
+  out_.seq = states_published_ + 1;  // the samples written, this one included: a failed write numbers none
   out_.stamp_ns = stamp_ns;
   last_sent_ = now;
   return out_;
@@ -181,7 +181,7 @@ void PlantLane::apply_timeout(double monotonic_s) {
 }
 
 const dive_PlantStatus& PlantLane::status(std::int64_t stamp_ns, std::uint64_t overruns, Clock::time_point now) {
-  status_.seq = ++status_seq_;
+  status_.seq = statuses_published_ + 1;  // as the states: only written statuses are numbered
   status_.stamp_ns = stamp_ns;
   status_.step = world_.steps();
   status_.sim_time_s = sim_time_s();
@@ -199,6 +199,7 @@ const dive_PlantStatus& PlantLane::status(std::int64_t stamp_ns, std::uint64_t o
 }
 
 void PlantLane::status_written(const dds::WriteStatus& written, const std::string& topic_name) {
+  if (written) ++statuses_published_;
   if (!written && (++status_write_failures_ == 1 || status_write_failures_ % 100 == 0))
     spdlog::warn("{}{}: {} plant status writes failed so far", log_prefix_, written.message(topic_name),
                  status_write_failures_);

@@ -113,10 +113,10 @@ class PlantLane {
 
   dive_VehicleState out_{};
   dive_PlantStatus status_{};
-  std::uint64_t seq_ = 0, write_timeouts_ = 0, write_errors_ = 0, states_published_ = 0;
+  std::uint64_t write_timeouts_ = 0, write_errors_ = 0, states_published_ = 0;
   std::uint64_t rejected_ = 0, applied_ = 0, foreign_ = 0;
   std::uint64_t not_awaited_ = 0;  // lockstep: valid commands for another step, or a second answer (not applied)
-  std::uint64_t status_seq_ = 0, status_write_failures_ = 0;
+  std::uint64_t statuses_published_ = 0, status_write_failures_ = 0;
 };
 
 }  // namespace dive::plant

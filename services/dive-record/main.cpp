@@ -1,5 +1,8 @@
-// dive-record: subscribes to every topic and writes one CSV per topic, counting samples lost to
-// sequence gaps per writer. Flushes and writes summary.json on SIGINT/SIGTERM (or --duration-s).
+// dive-record: subscribes to every topic and writes one CSV per topic, counting per writer and vehicle
+// the samples missing before the first one received (its seq - 1) and in sequence gaps after it
+// (WriterSequence, recorder.hpp). Flushes and writes record_summary.json on SIGINT/SIGTERM (or --duration-s).
+// Its readers keep every sample (history keep_all): that is how a lockstep plant started with
+// --wait-for-recorder knows it is matched before the first state.
 //
 // A file that cannot be written (full disk, I/O error) stops the recording: every CSV is flushed
 // every kFlushPeriod (and the stream checked after each drain) so the failure is seen within a

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "dds/dive_topics.hpp"
@@ -38,6 +39,32 @@ inline std::string csv_text(std::string s) {
   return s;
 }
 
+// What one writer's samples of one vehicle say about themselves. Every writer numbers the samples it
+// writes 1, 2, ... per vehicle (idl/dive.idl), so the seq of a received sample is how many that writer had
+// written by then: the ones missing are those before the first received (first - 1) and the gaps after.
+struct WriterSequence {
+  std::uint64_t first = 0, last = 0;  // seq of the first and the highest sample received
+  std::uint64_t received = 0;         // samples received (rows written)
+  std::uint64_t missing_before_first = 0, missing_in_gaps = 0;
+  std::uint64_t repeated = 0;         // a seq at or below the highest already received (never expected)
+
+  void observe(std::uint64_t seq) {
+    ++received;
+    if (received == 1) {
+      first = last = seq;
+      missing_before_first = seq > 0 ? seq - 1 : 0;
+      return;
+    }
+    if (seq <= last) {
+      ++repeated;
+      return;
+    }
+    missing_in_gaps += seq - last - 1;
+    last = seq;
+  }
+  [[nodiscard]] std::uint64_t lost() const { return missing_before_first + missing_in_gaps; }
+};
+
 // One topic: a reader, its CSV file and per-writer sequence tracking.
 class TopicRecorder {
  public:
@@ -61,6 +88,8 @@ class Recorder final : public TopicRecorder {
   Recorder(const dds::Participant& p, const dds::QosProfiles& qos, const std::filesystem::path& dir,
            const std::string& file, const std::string& header, Row row)
       : topic_(dds::make_topic<T>(p, qos)),
+        reliable_(dds::profile_for<T>(qos).reliability == dds::Reliability::Reliable),
+        exclusive_(dds::profile_for<T>(qos).ownership == dds::Ownership::Exclusive),
         reader_(p, topic_, recorder_profile(dds::profile_for<T>(qos))),
         ready_(reader_),
         path_(dir / file),
@@ -87,9 +116,7 @@ class Recorder final : public TopicRecorder {
     for (const auto& s : samples) {
       if (!s.info.valid_data) continue;
       ++taken;
-      auto& last = last_seq_[s.info.publication_handle];
-      if (last != 0 && s.data.seq > last + 1) lost_ += s.data.seq - last - 1;
-      last = s.data.seq;
+      sequences_[{s.info.publication_handle, dds::get_string(s.data.vehicle_id)}].observe(s.data.seq);
       ++samples_;
       ++unflushed_;
       out_ << dds::wall_clock_ns() << ',' << s.info.publication_handle << ','
@@ -103,9 +130,18 @@ class Recorder final : public TopicRecorder {
   }
   const dds::Entity& condition() const override { return ready_; }
   nlohmann::json summary() const override {
-    nlohmann::json j{{"topic", topic_.name()}, {"file", path_.filename().string()}, {"samples", samples_},
-                     {"lost", lost_}, {"writers", last_seq_.size()}, {"read_errors", read_errors_},
-                     {"sample_lost_status", reader_.sample_lost().total_count}};
+    std::uint64_t lost = 0;
+    nlohmann::json writers = nlohmann::json::array();
+    for (const auto& [key, w] : sequences_) {
+      lost += w.lost();
+      writers.push_back({{"writer", key.first}, {"vehicle_id", key.second}, {"first_seq", w.first},
+                         {"last_seq", w.last}, {"received", w.received},
+                         {"missing_before_first", w.missing_before_first}, {"missing_in_gaps", w.missing_in_gaps},
+                         {"repeated", w.repeated}});
+    }
+    nlohmann::json j{{"topic", topic_.name()}, {"file", path_.filename().string()}, {"reliable", reliable_}, {"exclusive", exclusive_},
+                     {"samples", samples_}, {"lost", lost}, {"writers", std::move(writers)},
+                     {"read_errors", read_errors_}, {"sample_lost_status", reader_.sample_lost().total_count}};
     if (!error_.empty()) {
       j["write_error"] = error_;
       // Received but maybe not on disk: written to the stream after its last successful flush.
@@ -137,13 +173,17 @@ class Recorder final : public TopicRecorder {
 
  private:
   dds::Topic<T> topic_;
+  bool reliable_;  // the topic's QoS (qos.yaml): a lost sample there is a failure, best effort only a figure
+  // Exclusive ownership: this reader, like every reader of the topic, keeps only the strongest live writer's
+  // samples per vehicle; DDS drops the others before they are taken and counts them in SAMPLE_LOST.
+  bool exclusive_;
   dds::Reader<T> reader_;
   dds::ReadCondition ready_;
   std::filesystem::path path_;
   std::ofstream out_;
   Row row_;
-  std::map<std::uint64_t, std::uint64_t> last_seq_;
-  std::uint64_t samples_ = 0, lost_ = 0, read_errors_ = 0;
+  std::map<std::pair<std::uint64_t, std::string>, WriterSequence> sequences_;  // by (writer, vehicle_id)
+  std::uint64_t samples_ = 0, read_errors_ = 0;
   std::uint64_t unflushed_ = 0;  // rows written to the stream since its last successful flush
   std::string error_;
 };

@@ -142,8 +142,10 @@ void WatchdogLane::resend_mission_if_missing() {
   spdlog::info("{}autopilot reports no mission: re-sending request {} (target {:.2f} m)", log_, mission_->request_id,
                mission_->target_depth_m);
   mission_->stamp_ns = dds::wall_clock_ns();
-  mission_->seq += 1;
-  if (!writers_.reference.try_write(*mission_))
+  mission_->seq = references_written_ + 1;  // this writer's count, whichever mission it re-sends
+  if (writers_.reference.try_write(*mission_))
+    ++references_written_;
+  else
     spdlog::warn("{}mission re-send write failed; retrying in {} s", log_, node::kMissionResendIntervalS);
   last_resend_ = Clock::now();
 }
@@ -197,13 +199,13 @@ bool WatchdogLane::on_state(const dive_VehicleState& s, double awake_s) {
   cmd_.step = s.step;
   cmd_.bow_rad = planes.bow_rad;
   cmd_.stern_rad = planes.stern_rad;
-  cmd_.seq = ++cmd_seq_;
   cmd_.stamp_ns = dds::wall_clock_ns();
+  has_command_ = true;
   dds::set_string(cmd_.source_id, safe ? "safe" : "backup");
   if (sequenced_) {
     // Answered by process_ready once the verdict for this state is made.
   } else if (nominal) {
-    if (!writers_.standby.try_write(cmd_)) spdlog::debug("{}standby command write failed at step {}", log_, s.step);
+    write_standby();
   } else {
     write_override();
   }
@@ -229,7 +231,7 @@ void WatchdogLane::end_cycle(double awake_s, double since_last_stall_s, bool wri
   }
   if (!decision.changed) return;
   publish(decision);
-  if (decision.mode != sv::Mode::Nominal && cmd_seq_ > 0) take_planes_now(decision.mode);
+  if (decision.mode != sv::Mode::Nominal && has_command_) take_planes_now(decision.mode);
 }
 
 sv::SupervisorInputs WatchdogLane::inputs(double awake_s, double since_last_stall_s, bool writer_alive) {
@@ -277,9 +279,10 @@ void WatchdogLane::publish(const sv::SupervisorDecision& decision) {
   event_.reason = static_cast<dive_Reason>(decision.reason);
   event_.since_ns = dds::wall_clock_ns();
   event_.stamp_ns = event_.since_ns;
-  event_.seq = ++event_seq_;
+  event_.seq = events_written_ + 1;
   dds::set_string_truncated(event_.detail, decision.detail);
-  if (!writers_.event.try_write(event_)) spdlog::error("{}mode event write failed: {}", log_, decision.detail);
+  if (writers_.event.try_write(event_)) ++events_written_;
+  else spdlog::error("{}mode event write failed: {}", log_, decision.detail);
 }
 
 // Takes the planes at once with the last computed command rather than at the next state sample.
@@ -289,15 +292,25 @@ void WatchdogLane::take_planes_now(sv::Mode mode) {
     cmd_.stern_rad = safe_.stern_rad;
     dds::set_string(cmd_.source_id, "safe");
   }
-  cmd_.seq = ++cmd_seq_;
   cmd_.stamp_ns = dds::wall_clock_ns();
   write_override();
 }
 
 // The override writer holds the planes outside NOMINAL: a write that fails is counted and retried at the
 // next state or wait slice, never fatal.
+// Standby and override are two DDS writers: each numbers its own samples (seq 1, 2, ... among those it
+// wrote), as a recorder counts them per writer. One counter for both made every sample of the other writer
+// a gap in each one's sequence.
+void WatchdogLane::write_standby() {
+  cmd_.seq = standby_written_ + 1;
+  if (writers_.standby.try_write(cmd_)) ++standby_written_;
+  else spdlog::debug("{}standby command write failed at step {}", log_, cmd_.step);
+}
+
 void WatchdogLane::write_override() {
+  cmd_.seq = override_written_ + 1;
   if (writers_.override_command.try_write(cmd_)) {
+    ++override_written_;
     override_registered_ = true;
     last_override_write_ = Clock::now();
   } else if (++override_write_failures_ == 1 || override_write_failures_ % 100 == 0) {
@@ -311,7 +324,7 @@ void WatchdogLane::write_override() {
 // weaker writer's command.
 void WatchdogLane::hold_planes_without_state() {
   const auto mode = supervisor_.mode();
-  if (mode == sv::Mode::Nominal || cmd_seq_ == 0) return;
+  if (mode == sv::Mode::Nominal || !has_command_) return;
   if (last_override_write_ && seconds_since(*last_override_write_) < kWaitSliceS) return;
   take_planes_now(mode);
 }
@@ -366,10 +379,9 @@ void WatchdogLane::answer() {
   cmd_.bow_rad = planes.bow_rad;
   cmd_.stern_rad = planes.stern_rad;
   dds::set_string(cmd_.source_id, safe ? "safe" : "backup");
-  cmd_.seq = ++cmd_seq_;
   cmd_.stamp_ns = dds::wall_clock_ns();
   if (mode == sv::Mode::Nominal) {
-    if (!writers_.standby.try_write(cmd_)) spdlog::debug("{}standby command write failed at step {}", log_, cmd_.step);
+    write_standby();
   } else {
     write_override();
   }

@@ -119,6 +119,7 @@ class WatchdogLane {
   void publish(const supervision::SupervisorDecision& decision);
   void take_planes_now(supervision::Mode mode);
   void hold_planes_without_state();
+  void write_standby();
   void write_override();
   void restart_on_time_reset();
   [[nodiscard]] bool status_in_for(std::uint64_t step, double awake_s) const;
@@ -153,7 +154,10 @@ class WatchdogLane {
   double envelope_error_m_ = 0.0;
   dive_HydroplaneCommand cmd_{};
   dive_SupervisorEvent event_{};
-  std::uint64_t cmd_seq_ = 0, event_seq_ = 0, override_write_failures_ = 0;
+  // Samples each writer wrote: the next one's seq is one more (write_standby, write_override, publish).
+  std::uint64_t standby_written_ = 0, override_written_ = 0, events_written_ = 0, references_written_ = 0;
+  std::uint64_t override_write_failures_ = 0;
+  bool has_command_ = false;  // on_state computed a command: there is something to hold the planes with
   bool override_registered_ = false;
   double last_debug_s_ = -1.0;
   bool sequenced_;

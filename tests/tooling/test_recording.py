@@ -100,3 +100,69 @@ def test_settling_counts_again_from_a_resend_to_a_restarted_autopilot():
     depth = [0.0, 8.0, 9.5, 11.2, 10.05]
     assert rec.worst_settled_error(sim, depth, [(0.0, 10.0)], 200.0) == pytest.approx(1.2)
     assert rec.worst_settled_error(sim, depth, sorted([(0.0, 10.0), (150.0, 10.0)]), 200.0) == pytest.approx(0.05)
+
+
+def writer(handle, first, last, received, repeated=0, vehicle="sub1"):
+    """One writer's entry of record_summary.json as dive-record writes it (WriterSequence)."""
+    gaps = last - first + 1 - (received - repeated)
+    return {"writer": handle, "vehicle_id": vehicle, "first_seq": first, "last_seq": last, "received": received,
+            "missing_before_first": first - 1, "missing_in_gaps": gaps, "repeated": repeated}
+
+
+def topic(name, writers, reliable=True, exclusive=False, sample_lost=0):
+    return {"topic": name, "reliable": reliable, "exclusive": exclusive, "sample_lost_status": sample_lost,
+            "writers": writers}
+
+
+def test_every_sample_recorded_is_exactly_written():
+    record = [topic("dive/vehicle_state", [writer(1, 1, 500, 500)]),
+              topic("dive/hydroplane_command", [writer(2, 1, 480, 480), writer(3, 1, 20, 20)])]
+    acc = rec.sample_accounting(record, {"sub1": 500})
+    assert acc["dive/vehicle_state"]["recorded"] == acc["dive/vehicle_state"]["written"] == 500
+    assert acc["dive/hydroplane_command"]["written"] == 500 and acc["dive/hydroplane_command"]["missing"] == 0
+    assert rec.unaccounted(acc) == {}
+
+
+def test_samples_before_the_first_received_are_missing():
+    # The recorder matched the writer after its third sample: seq 4 first, 3 missing.
+    acc = rec.sample_accounting([topic("dive/autopilot_status", [writer(7, 4, 100, 97)])])
+    w = acc["dive/autopilot_status"]["writers"][0]
+    assert (w["written"], w["recorded"], w["missing"], w["missing_before_first"]) == (100, 97, 3, 3)
+    assert rec.unaccounted(acc) == {"dive/autopilot_status": 3}
+
+
+def test_a_gap_and_a_repeat_count_once_each_way():
+    acc = rec.sample_accounting([topic("dive/plant_status", [writer(7, 1, 10, 9, repeated=1)])])
+    assert acc["dive/plant_status"]["missing"] == 2  # 10 written, 8 distinct recorded
+
+
+def test_the_plants_own_count_closes_the_state_tail():
+    # States 1..500 recorded, but the plant's last status says 503 were published: 3 lost at the tail.
+    acc = rec.sample_accounting([topic("dive/vehicle_state", [writer(1, 1, 500, 500)])], {"sub1": 503})
+    assert acc["dive/vehicle_state"]["missing"] == 3
+    assert acc["dive/vehicle_state"]["writers"][-1]["missing_after_last"] == 3
+    # A state count at or below the sequence numbers adds nothing.
+    assert rec.sample_accounting([topic("dive/vehicle_state", [writer(1, 1, 500, 500)])],
+                                 {"sub1": 500})["dive/vehicle_state"]["missing"] == 0
+
+
+def test_plant_states_written_is_the_last_status_of_each_plant_process():
+    rows = [{"writer": "a", "vehicle_id": "sub1", "states_published": "10"},
+            {"writer": "a", "vehicle_id": "sub1", "states_published": "50"},
+            {"writer": "b", "vehicle_id": "sub1", "states_published": "7"}]  # a restarted plant
+    assert rec.plant_states_written(rows) == {"sub1": 57}
+
+
+def test_best_effort_topics_are_counted_not_judged():
+    acc = rec.sample_accounting([topic("dive/vehicle_state", [writer(1, 1, 10, 5)], reliable=False)])
+    assert acc["dive/vehicle_state"]["missing"] == 5 and rec.unaccounted(acc) == {}
+
+
+def test_exclusive_ownership_drops_are_explained_up_to_sample_lost():
+    # The override owned the planes while the autopilot wrote its first 50: DDS dropped them (SAMPLE_LOST 50,
+    # plus 200 of a standby that never owned and so never shows).
+    owned = [writer(2, 51, 400, 350), writer(3, 1, 60, 60)]
+    acc = rec.sample_accounting([topic("dive/hydroplane_command", owned, exclusive=True, sample_lost=250)])
+    assert acc["dive/hydroplane_command"]["missing"] == 50 and rec.unaccounted(acc) == {}
+    acc = rec.sample_accounting([topic("dive/hydroplane_command", owned, exclusive=True, sample_lost=40)])
+    assert rec.unaccounted(acc) == {"dive/hydroplane_command": 10}

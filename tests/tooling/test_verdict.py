@@ -8,7 +8,7 @@ def summary(**over):
     s = {"finite": True, "plant_counters": dict(COUNTERS), "max_settled_error_m": 0.2, "max_pitch_deg": 3.0,
          "backup_fraction": 0.0, "lost_samples_reliable_topics": 0, "min_depth_m": 0.0, "max_depth_m": 40.0,
          "plane_rate_rms_degps": {"bow": 0.5, "stern": 0.2}, "final_mode": "NOMINAL", "fallback_entries": [],
-         "faults": []}
+         "faults": [], "sample_accounting": {}}
     s.update(over)
     return s
 
@@ -56,3 +56,20 @@ def test_expect_fallback_wants_a_non_convergence_reason():
     tracking = summary(fallback_entries=[{"sim_time_s": 5.0, "reason": "TRACKING_ERROR"}])
     assert verdict(p, deadline) == ["expected the watchdog to take over for non-convergence; it did not"]
     assert verdict(p, tracking) == []
+
+
+def test_a_missing_sample_on_a_reliable_topic_fails_whatever_the_profile():
+    from dive.recording import sample_accounting
+    record = [{"topic": "dive/hydroplane_command", "reliable": True, "writers": [
+        {"writer": 9, "vehicle_id": "sub1", "first_seq": 1, "last_seq": 100, "received": 99,
+         "missing_before_first": 0, "missing_in_gaps": 1, "repeated": 0}]}]
+    fails = verdict({}, summary(sample_accounting=sample_accounting(record)))
+    assert fails == ["dive/hydroplane_command: writer 9 (sub1) wrote 100, 99 recorded, 1 missing"]
+    clean = [dict(record[0], writers=[dict(record[0]["writers"][0], received=100, missing_in_gaps=0)])]
+    assert verdict({}, summary(sample_accounting=sample_accounting(clean))) == []
+
+
+def test_a_summary_without_accounting_cannot_pass():
+    s = summary()
+    del s["sample_accounting"]
+    assert verdict({}, s) == ["no sample accounting (recording/record_summary.json)"]

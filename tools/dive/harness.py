@@ -269,9 +269,9 @@ class Vehicle(Services):
         self.samples, self.latest, self.keep_samples = [], None, keep_samples  # samples: (wall_ns, state)
         self.cond = threading.Condition()
         try:
-            if recorder_dir:  # first, so the recording holds the vehicle's first state
+            if recorder_dir:  # first, and the plant publishes its first state once the recorder is matched
                 self.start("dive-record", self.recorder_args)
-            self.start("dive-plant", self.plant_args)
+            self.start("dive-plant", [*self.plant_args, *(["--wait-for-recorder"] if recorder_dir else [])])
             self.start("dive-autopilot")
             self.start("dive-watchdog")
             self.watch = subprocess.Popen([self.exe("divectl"), "watch", "--json", "--rate-hz", str(watch_rate_hz),

@@ -18,6 +18,9 @@ PLANT_COUNTERS = ("overruns", "commands_applied", "commands_rejected", "command_
 # A fallback entry means the autopilot failed: these reasons say it did not converge.
 NON_CONVERGENCE_REASONS = {"TRACKING_ERROR", "PREDICTION_ERROR", "SATURATION", "ESTIMATE_PINNED"}
 DEADLINE_REASONS = {"COMMAND_DEADLINE", "LIVELINESS_LOST"}
+# A command closer than this to where the vehicle is moves it nowhere (the sea heaves a 1x-sea vehicle by
+# a few centimetres): it has no direction to overshoot in.
+AT_TARGET_M = 0.05
 
 
 def read_csv(path, columns=None):
@@ -51,6 +54,76 @@ def last_counters(rows):
     if not last:
         return None
     return {k: sum(int(r[k]) for r in last.values()) for k in PLANT_COUNTERS}
+
+
+STATE_TOPIC = "dive/vehicle_state"
+
+
+def plant_states_written(rows):
+    """{vehicle_id: states the plant says it published}: per plant process (a writer of PlantStatus), the
+    states_published of its last status, summed per vehicle. The plant publishes a last status after its
+    last state as it stops (and the soak stops the recorder after it), so that count closes the account."""
+    last = {}
+    for r in rows:
+        last[(r["writer"], r["vehicle_id"])] = r
+    out = {}
+    for (_, vehicle), r in last.items():
+        out[vehicle] = out.get(vehicle, 0) + int(r["states_published"])
+    return out
+
+
+def sample_accounting(record, states_written=None):
+    """Every recorded sample against what its writer says it wrote, per topic and writer.
+
+    Each writer numbers the samples it writes 1, 2, ... per vehicle (idl/dive.idl), so a writer had written
+    `last_seq` samples by its last one recorded: missing are the samples before the first recorded
+    (first_seq - 1) and the gaps after it, as dive-record counted them (record_summary.json). The account
+    closes at each writer's last recorded sample: the soak stops every writer while the recorder still runs,
+    and a stopped writer delivers what it wrote before it goes (Cyclone lingers on unacknowledged samples),
+    so in a clean run the last sample recorded is the last written. The plant's own count closes the state
+    topic independently of the sequence numbers: states_written ({vehicle: count}, plant_states_written),
+    and a state missing after the last one recorded counts as missing too.
+    Returns {topic: {"reliable", "recorded", "written", "missing", "writers": [...]}}."""
+    out = {}
+    for t in record:
+        writers, by_vehicle = [], {}
+        for w in t.get("writers", []):
+            recorded = w["received"] - w.get("repeated", 0)
+            written = w["last_seq"]
+            writers.append({"writer": w["writer"], "vehicle_id": w["vehicle_id"], "recorded": recorded,
+                            "written": written, "missing": written - recorded,
+                            "missing_before_first": w["missing_before_first"], "missing_in_gaps": w["missing_in_gaps"]})
+            v = by_vehicle.setdefault(w["vehicle_id"], {"recorded": 0, "written": 0})
+            v["recorded"] += recorded
+            v["written"] += written
+        if t["topic"] == STATE_TOPIC and states_written is not None:
+            # The plant's count wins where it says more was written than the sequence numbers show (a tail).
+            for vehicle in set(by_vehicle) | set(states_written):
+                v = by_vehicle.setdefault(vehicle, {"recorded": 0, "written": 0})
+                tail = states_written.get(vehicle, 0) - v["written"]
+                if tail > 0:
+                    writers.append({"writer": "plant_status", "vehicle_id": vehicle, "recorded": 0, "written": tail,
+                                    "missing": tail, "missing_before_first": 0, "missing_in_gaps": 0,
+                                    "missing_after_last": tail})
+                    v["written"] += tail
+        recorded = sum(w["recorded"] for w in writers)
+        written = sum(w["written"] for w in writers)
+        a = {"reliable": t.get("reliable", True), "recorded": recorded, "written": written,
+             "missing": written - recorded, "writers": writers, "unexplained": written - recorded}
+        if t.get("exclusive"):
+            # Exclusive ownership: the recorder's reader keeps only the owning writer's samples, as the plant's
+            # does; DDS counts the ones it dropped (SAMPLE_LOST), among them every sample of a writer never
+            # owning (the watchdog's standby while the autopilot flies), which no sequence number can show.
+            # What those drops cover is explained; a missing sample beyond them is not.
+            a["exclusive"], a["dropped_by_ownership"] = True, t.get("sample_lost_status", 0)
+            a["unexplained"] = max(0, a["missing"] - a["dropped_by_ownership"])
+        out[t["topic"]] = a
+    return out
+
+
+def unaccounted(accounting):
+    """Samples missing, unexplained, on reliable topics: {topic: count}, only the topics that miss some."""
+    return {topic: a["unexplained"] for topic, a in accounting.items() if a["reliable"] and a["unexplained"] > 0}
 
 
 def plant_counters(rec):
@@ -115,24 +188,35 @@ def worst_settled_error(sim_s, depth_m, schedule, settle_after_s):
     return worst
 
 
+def worst_beyond_target(sim_s, depth_m, schedule):
+    """Largest excursion past the target of each command, in the direction the command moved the vehicle,
+    from the command on (schedule: (time, target)): the overshoot, restarts and hand-backs included,
+    whenever it happens. A command the vehicle is already at moves it nowhere: its settled error bounds it."""
+    targets = [t for t, _ in schedule]
+    direction, worst = [0.0] * len(schedule), 0.0
+    for t, d in zip(sim_s, depth_m):
+        i = bisect.bisect_right(targets, t) - 1
+        if i < 0:
+            continue
+        target = schedule[i][1]
+        if direction[i] == 0.0 and t >= targets[i]:
+            gap = target - d
+            direction[i] = math.copysign(1.0, gap) if abs(gap) > AT_TARGET_M else float("nan")
+        if direction[i] == direction[i]:  # not NaN: the command moves the vehicle
+            worst = max(worst, direction[i] * (d - target))
+    return worst
+
+
 def mission_resends(references, recv_ns, sim_s):
-    """(sim time, target) of each mission re-send in a depth_reference recording. The watchdog re-sends the
-    mission only to an autopilot that has none (a restarted one), which starts a new reference from where
-    the vehicle is: the settle time counts again from there. recv_ns/sim_s are the states' (sorted), to put
-    the re-send on the simulated clock.
-    A re-send is a request id seen before, or a sample stamped after its request id was made: divectl makes
-    a request's id from its own stamp (request_id = stamp_ns), and the watchdog's re-send keeps the id and
-    stamps anew. The second test is needed because the recording can miss the original: dive-record's
-    reader is volatile and misses some of divectl's short-lived writers (6 of 12 commands in one CI soak of
-    faults, whose re-sends then went unrecognised and the restarts' overshoot was judged as settled)."""
-    seen, out = set(), []
+    """(sim time, target) of each mission re-send in a depth_reference recording: the samples the watchdog
+    itself marks as a re-send (DepthReference.mission_resend). recv_ns/sim_s are the states' (sorted), to
+    put the re-send on the simulated clock."""
+    out = []
     for r in sorted(references, key=lambda r: int(r["recv_ns"])):
-        restamped = r.get("stamp_ns") not in (None, "", r["request_id"])
-        if r["request_id"] in seen or restamped:
+        if str(r.get("mission_resend", "0")).strip().lower() in ("1", "true"):
             k = bisect.bisect_left(recv_ns, int(r["recv_ns"]))
             if k < len(sim_s):
                 out.append((sim_s[k], float(r["target_depth_m"])))
-        seen.add(r["request_id"])
     return out
 
 
@@ -160,21 +244,23 @@ def analyse(run_dir, profile, t0, end, schedule):
     mode_time, entries, final_mode = time_in_mode(timeline, t0, end)
     settle = profile.get("pass", {}).get("settle_after_s", 200.0)
     depth = [float(r["depth_m"]) for r in states]
-    # The reference the vehicle flies: each command, and each re-send to a restarted autopilot.
+    # Settled error and overshoot count from the operator's commands alone: a re-send to a restarted
+    # autopilot is the same mission, so whatever the restart does to the dive is judged, not forgiven.
     refs_path = os.path.join(rec, "depth_reference.csv")
     resends = mission_resends(read_csv(refs_path), recv, sim) if os.path.exists(refs_path) else []
-    flown = sorted(schedule + resends)
     pitch = [abs(math.degrees(float(r["pitch_rad"]))) for r in states]
-    reliable = [x for x in record if x["topic"] != "dive/hydroplane_command"]
     plant = plant_counters(rec)
+    plant_path = os.path.join(rec, "plant_status.csv")
+    written = plant_states_written(read_csv(plant_path, ("writer", "vehicle_id", "states_published"))) \
+        if os.path.exists(plant_path) else None
+    accounting = sample_accounting(record, written)
     # Plane activity: RMS rate of each applied plane (actuator wear; chatter shows here, not in depth).
     plane_rms = {key.split("_")[0]: rms_rate_degps(sim, [float(r[key]) for r in states])
                  for key in ("bow_applied_rad", "stern_applied_rad")}
     return {
         "samples": len(states), "simulated_s": round(end - t0, 1),
-        "max_settled_error_m": round(worst_settled_error(sim, depth, flown, settle), 4),
-        # Informational: counted from the commands alone, a mid-dive restart's overshoot shows here.
-        "max_error_settle_after_command_m": round(worst_settled_error(sim, depth, schedule, settle), 4),
+        "max_settled_error_m": round(worst_settled_error(sim, depth, schedule, settle), 4),
+        "max_beyond_target_m": round(worst_beyond_target(sim, depth, schedule), 4),
         "mission_resends": len(resends),
         "max_pitch_deg": round(max(pitch), 4),
         "plane_rate_rms_degps": plane_rms,
@@ -186,7 +272,9 @@ def analyse(run_dir, profile, t0, end, schedule):
         "missed_deadlines": sum(1 for e in entries if e["reason"] in DEADLINE_REASONS),
         "plant_overruns": plant["overruns"] if plant else "?",
         "plant_counters": plant,
-        "lost_samples_reliable_topics": sum(x["lost"] for x in reliable),
+        # Every reliable topic, commands included: recorded against written, per writer (sample_accounting).
+        "lost_samples_reliable_topics": sum(unaccounted(accounting).values()),
+        "sample_accounting": accounting,
         "recording": record,
     }, states, status, timeline
 

@@ -20,10 +20,33 @@ PLANT_COUNTER_LIMITS = (("max_plant_overruns", "overruns"), ("max_state_write_er
 DETECTION_SLACK_S = 0.1
 
 
+def accounting_failures(s):
+    """One failure per writer of a reliable topic that wrote samples the recording lacks (commands included):
+    no profile can allow them. Best-effort topics are in the summary, not judged. A summary without the
+    accounting (no recording) fails too: nothing was accounted for."""
+    accounting = s.get("sample_accounting")
+    if accounting is None:
+        return ["no sample accounting (recording/record_summary.json)"]
+    fails = []
+    for topic, a in accounting.items():
+        if not a["reliable"] or a.get("unexplained", a["missing"]) <= 0:
+            continue
+        if a.get("exclusive"):
+            fails.append(f"{topic}: {a['missing']} missing, more than the {a['dropped_by_ownership']} its exclusive "
+                         f"ownership dropped ({a['written']} written by the writers recorded, {a['recorded']} recorded)")
+            continue
+        for w in a["writers"]:
+            if w["missing"] > 0:
+                fails.append(f"{topic}: writer {w['writer']} ({w['vehicle_id']}) wrote {w['written']}, "
+                             f"{w['recorded']} recorded, {w['missing']} missing")
+    return fails
+
+
 def verdict(profile, s):
     p, fails = profile.get("pass", {}), []
     if not s["finite"]:
         fails.append("non-finite state")
+    fails += accounting_failures(s)
     # The plant's counters come from its PlantStatus topic: a run without one cannot be judged on them.
     plant = s.get("plant_counters")
     if plant is None:

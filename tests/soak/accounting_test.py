@@ -1,0 +1,51 @@
+"""Sample accounting in lockstep soaks (tools/dive-soak, docs/soak.md "Sample accounting"):
+  clean  a short dive: every writer of every reliable topic has recorded = written, the verdict PASSES;
+  pause  the same dive with dive-record stopped (SIGSTOP) for 3 s of wall time: the writers go on past
+         their history, the recorder comes back to gaps and the verdict FAILS on lost samples.
+Usage: accounting_test.py {clean,pause} BIN_DIR CONFIG_DIR OUT_DIR"""
+import glob
+import json
+import os
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SOAK = os.path.join(HERE, "..", "..", "tools", "dive-soak")
+DURATION_S = 120
+
+
+def soak(case, bin_dir, config, out):
+    profile = os.path.join(HERE, "profiles", f"record-{case}.yaml")
+    r = subprocess.run([sys.executable, SOAK, "run", profile, "--mode", "lockstep", "--duration-s", str(DURATION_S),
+                        "--out", out, "--no-plots", "--bin-dir", bin_dir, "--config", config],
+                       capture_output=True, text=True, timeout=600)
+    print(r.stdout[-4000:], r.stderr[-2000:])
+    runs = sorted(glob.glob(os.path.join(out, f"record-{case}-lockstep-*", "summary.json")))
+    assert runs, f"no summary.json under {out} (exit {r.returncode})"
+    with open(runs[-1]) as f:
+        return r.returncode, json.load(f)
+
+
+def main():
+    case, bin_dir, config, out = sys.argv[1:5]
+    rc, s = soak(case, bin_dir, config, os.path.join(out, case))
+    acc = s["sample_accounting"]
+    if case == "clean":
+        assert rc == 0 and s["verdict"] == "PASS", (rc, s["failures"])
+        for topic, a in acc.items():
+            if a["reliable"] and not a.get("exclusive"):
+                for w in a["writers"]:
+                    assert w["recorded"] == w["written"], (topic, w)
+        states = acc["dive/vehicle_state"]
+        assert states["written"] > DURATION_S and states["missing"] == 0, states
+    else:
+        assert rc == 1 and s["verdict"] == "FAIL", (rc, s["failures"])
+        lost = [f for f in s["failures"] if " missing" in f]
+        assert any(f.startswith("dive/vehicle_state:") for f in lost), s["failures"]
+        assert s["lost_samples_reliable_topics"] > 0
+    print(f"accounting {case}: passed")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
