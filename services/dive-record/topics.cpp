@@ -35,9 +35,10 @@ std::vector<std::unique_ptr<TopicRecorder>> make_recorders(const dds::Participan
         o << e.mode << ',' << e.reason << ',' << e.since_ns << ',' << csv_text(dds::get_string(e.detail));
       }));
   recorders.push_back(std::make_unique<Recorder<dive_DepthReference>>(
-      participant, qos, dir, "depth_reference.csv", "request_id,target_depth_m,command_omega_radps",
+      participant, qos, dir, "depth_reference.csv",
+      "request_id,target_depth_m,command_omega_radps,mission_resend",
       [](std::ostream& o, const dive_DepthReference& r) {
-        o << r.request_id << ',' << r.target_depth_m << ',' << r.command_omega_radps;
+        o << r.request_id << ',' << r.target_depth_m << ',' << r.command_omega_radps << ',' << r.mission_resend;
       }));
   recorders.push_back(std::make_unique<Recorder<dive_PlantStatus>>(
       participant, qos, dir, "plant_status.csv",

@@ -76,30 +76,43 @@ def test_fault_time_is_the_recorded_vehicle_time_at_injection():
     assert got == [{"target": "dive-autopilot", "sim_time_s": 40.02, "watch_sim_time_s": 37.0}]
 
 
-def test_a_mission_resend_is_a_repeated_request_id_on_the_states_clock():
-    refs = [{"recv_ns": "100", "request_id": "7", "target_depth_m": "29.144"},
-            {"recv_ns": "500", "request_id": "9", "target_depth_m": "20"},
-            {"recv_ns": "350", "request_id": "7", "target_depth_m": "29.144"}]  # the watchdog's re-send
+def test_a_mission_resend_is_what_the_watchdog_marks_as_one_on_the_states_clock():
+    # The watchdog's re-send keeps the request id and is marked (DepthReference.mission_resend); an
+    # operator's request is not, whatever its id or stamp.
+    refs = [{"recv_ns": "100", "stamp_ns": "90", "request_id": "7", "target_depth_m": "29.144", "mission_resend": "0"},
+            {"recv_ns": "500", "stamp_ns": "9", "request_id": "9", "target_depth_m": "20", "mission_resend": "0"},
+            {"recv_ns": "350", "stamp_ns": "340", "request_id": "7", "target_depth_m": "29.144", "mission_resend": "1"}]
     recv_ns, sim_s = [0, 100, 200, 300, 400, 500], [0.0, 1.0, 2.0, 3.0, 4.0, 5.0]
     assert rec.mission_resends(refs, recv_ns, sim_s) == [(4.0, 29.144)]
 
 
-def test_a_resend_whose_original_the_recorder_missed_is_known_by_its_new_stamp():
-    # divectl's request: id = its stamp; the watchdog's re-send keeps the id and stamps anew. The original
-    # (id 7, stamped 7) is not in this recording, as in a CI soak where dive-record missed it.
-    refs = [{"recv_ns": "350", "stamp_ns": "340", "request_id": "7", "target_depth_m": "29.144"},
-            {"recv_ns": "500", "stamp_ns": "9", "request_id": "9", "target_depth_m": "20"}]
-    recv_ns, sim_s = [0, 100, 200, 300, 400, 500], [0.0, 1.0, 2.0, 3.0, 4.0, 5.0]
-    assert rec.mission_resends(refs, recv_ns, sim_s) == [(4.0, 29.144)]
+def test_a_repeated_id_or_a_new_stamp_alone_is_not_a_resend():
+    refs = [{"recv_ns": "100", "stamp_ns": "90", "request_id": "7", "target_depth_m": "29.144", "mission_resend": "0"},
+            {"recv_ns": "350", "stamp_ns": "340", "request_id": "7", "target_depth_m": "29.144", "mission_resend": "0"}]
+    assert rec.mission_resends(refs, [0, 100, 200, 300, 400], [0.0, 1.0, 2.0, 3.0, 4.0]) == []
 
 
-def test_settling_counts_again_from_a_resend_to_a_restarted_autopilot():
-    # Command at 0 s to 10 m; the autopilot restarts and gets the mission again at 150 s, overshooting
-    # 1.2 m at 210 s. From the command alone that counts; from the re-send it is still settling.
+def test_a_restart_overshoot_counts_in_the_settled_error_and_beyond_the_target():
+    # Command at 0 s from 0 to 10 m; the autopilot restarts mid-dive and the vehicle runs 1.2 m past the
+    # target at 210 s. The settled error counts from the operator's command alone, so it is judged; the
+    # peak past the target shows it whenever it happens.
     sim = [0.0, 100.0, 150.0, 210.0, 360.0]
     depth = [0.0, 8.0, 9.5, 11.2, 10.05]
     assert rec.worst_settled_error(sim, depth, [(0.0, 10.0)], 200.0) == pytest.approx(1.2)
-    assert rec.worst_settled_error(sim, depth, sorted([(0.0, 10.0), (150.0, 10.0)]), 200.0) == pytest.approx(0.05)
+    assert rec.worst_beyond_target(sim, depth, [(0.0, 10.0)]) == pytest.approx(1.2)
+
+
+def test_beyond_the_target_follows_the_direction_of_each_command():
+    # Down to 10 m (peak 10.3), then up to 4 m (lowest 3.8): 0.3 and 0.2 past; short of a target is not past.
+    sim = [0.0, 50.0, 100.0, 300.0, 350.0, 400.0]
+    depth = [0.0, 9.0, 10.3, 10.0, 3.8, 4.0]
+    assert rec.worst_beyond_target(sim, depth, [(0.0, 10.0)]) == pytest.approx(0.3)
+    assert rec.worst_beyond_target(sim[3:], depth[3:], [(300.0, 4.0)]) == pytest.approx(0.2)
+    assert rec.worst_beyond_target(sim[:2], depth[:2], [(0.0, 10.0)]) == 0.0
+
+
+def test_a_command_to_where_the_vehicle_is_has_no_overshoot():
+    assert rec.worst_beyond_target([0.0, 10.0], [5.01, 5.04], [(0.0, 5.0)]) == 0.0
 
 
 def writer(handle, first, last, received, repeated=0, vehicle="sub1"):

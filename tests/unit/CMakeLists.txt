@@ -19,6 +19,7 @@ endfunction()
 dive_add_gtest(core_unit_test
   projection_test.cpp
   command_generator_test.cpp
+  landing_reference_test.cpp
   lyapunov_test.cpp
   plant_test.cpp
   disturbance_test.cpp

@@ -5,6 +5,7 @@ from .recording import NON_CONVERGENCE_REASONS
 # (pass key, summary figure, holds when) for the plain threshold checks.
 THRESHOLDS = [
     ("max_settled_error_m", lambda s: s["max_settled_error_m"], lambda a, b: a <= b),
+    ("max_beyond_target_m", lambda s: s["max_beyond_target_m"], lambda a, b: a <= b),
     ("max_pitch_deg", lambda s: s["max_pitch_deg"], lambda a, b: a <= b),
     ("max_backup_fraction", lambda s: s["backup_fraction"], lambda a, b: a <= b),
     ("max_lost_samples", lambda s: s["lost_samples_reliable_topics"], lambda a, b: a <= b),
