@@ -7,16 +7,26 @@
 #include "dds/strings.hpp"
 #include "node/mission.hpp"
 #include "reference_gate.hpp"
+#include "sim/closed_loop.hpp"
 
 namespace dive::autopilot {
 
+control::DepthAutopilot make_depth_autopilot(const sim::SimConfig& sim_cfg, const node::AutopilotServiceParams& svc) {
+  const model::DivePlaneModel plant_model(sim_cfg.plant);
+  return control::DepthAutopilot(
+      sim::depth_autopilot_params(sim_cfg, {.min_dt_s = svc.min_dt_s, .max_dt_s = svc.max_dt_s}),
+      sim::design_input_matrix(plant_model, sim_cfg.scenario.uncertainty_au));
+}
+
 AutopilotLane::AutopilotLane(const std::string& vehicle_id, const std::string& source_id, control::DepthAutopilot law,
-                             const node::AutopilotServiceParams& svc, node::WireLimits wire_limits, bool name_in_logs)
+                             const node::AutopilotServiceParams& svc, node::WireLimits wire_limits,
+                             node::StampLimits stamp_limits, bool name_in_logs)
     : vehicle_id_(vehicle_id),
       log_prefix_(name_in_logs ? "[" + vehicle_id + "] " : std::string{}),
       svc_(svc),
       autopilot_(std::move(law)),
-      wire_limits_(wire_limits) {
+      wire_limits_(wire_limits),
+      stamp_limits_(stamp_limits) {
   dds::set_string(cmd_.vehicle_id, vehicle_id);
   dds::set_string(cmd_.source_id, source_id);
   dds::set_string(st_.vehicle_id, vehicle_id);
@@ -29,8 +39,17 @@ void AutopilotLane::count_invalid(const char* topic, const std::string& why) {
                  invalid_samples_);
 }
 
-void AutopilotLane::on_reference(const dive_DepthReference& r, std::int64_t now_ns) {
-  if (const auto why = node::invalid_reason(r); !why.empty()) {
+std::string AutopilotLane::reference_refusal(const dive_DepthReference& r, std::int64_t now_ns, SampleOrigin from) {
+  if (auto why = node::invalid_reason(r); !why.empty()) return why;
+  // A future stamp would otherwise pass the staleness check with a negative age.
+  if (auto why = node::stamp_reason(r, now_ns, stamp_limits_); !why.empty()) return why;
+  // Last: only a sound sample becomes the writer's last. A re-send the watchdog numbers among its own
+  // writes moves forward like any other; a restarted watchdog or divectl is a new writer from seq 1.
+  return reference_progress_.check(from.writer, from.instance, r.seq);
+}
+
+void AutopilotLane::on_reference(const dive_DepthReference& r, std::int64_t now_ns, SampleOrigin from) {
+  if (const auto why = reference_refusal(r, now_ns, from); !why.empty()) {
     count_invalid("depth reference", why);
     ++rejected_;  // echoed like any rejected request, so a requester learns why
     last_reject_ = why;
@@ -63,8 +82,11 @@ void AutopilotLane::on_reference(const dive_DepthReference& r, std::int64_t now_
                target_ft);
 }
 
-void AutopilotLane::on_mode(const dive_SupervisorEvent& e) {
-  if (const auto why = node::invalid_reason(e); !why.empty()) {
+void AutopilotLane::on_mode(const dive_SupervisorEvent& e, std::int64_t now_ns, SampleOrigin from) {
+  auto why = node::invalid_reason(e);
+  if (why.empty()) why = node::stamp_reason(e, now_ns, stamp_limits_);
+  if (why.empty()) why = event_progress_.check(from.writer, from.instance, e.seq);
+  if (!why.empty()) {
     count_invalid("supervisor event", why);
     return;
   }
@@ -75,12 +97,17 @@ void AutopilotLane::on_mode(const dive_SupervisorEvent& e) {
   autopilot_.track_applied(tracking);
 }
 
-bool AutopilotLane::on_state(const dive_VehicleState& s, std::int64_t now_ns) {
+bool AutopilotLane::on_state(const dive_VehicleState& s, std::int64_t now_ns, SampleOrigin from) {
   if (!node::finite(s)) {
     spdlog::warn("{}non-finite vehicle state (step {}) ignored", log_prefix_, s.step);
     return false;
   }
-  if (const auto why = node::invalid_reason(s, wire_limits_); !why.empty()) {
+  auto why = node::invalid_reason(s, wire_limits_);
+  if (why.empty()) why = node::stamp_reason(s, now_ns, stamp_limits_);
+  // The plant counts its steps itself: a lockstep republish keeps the step with a new seq (accepted), a
+  // step going back from the same writer is refused. A restarted plant is a new writer (TIME_RESET below).
+  if (why.empty()) why = state_progress_.check(from.writer, from.instance, s.seq, s.step);
+  if (!why.empty()) {
     count_invalid("vehicle state", why);
     return false;
   }

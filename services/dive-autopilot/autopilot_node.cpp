@@ -9,26 +9,21 @@
 #include "dds/strings.hpp"
 #include "model/units.hpp"
 #include "node/wire.hpp"
-#include "sim/closed_loop.hpp"
 
 namespace dive::autopilot {
 
 using model::kRadPerDeg;
 
 namespace {
+SampleOrigin origin_of(const dds_sample_info_t& info) { return {info.publication_handle, info.instance_handle}; }
+
 // How long the main loop waits when no heartbeat is configured: only the shutdown guard needs it then.
 constexpr auto kIdleWait = std::chrono::milliseconds(500);
 }  // namespace
 
-control::DepthAutopilot make_depth_autopilot(const sim::SimConfig& sim_cfg, const node::AutopilotServiceParams& svc) {
-  const model::DivePlaneModel plant_model(sim_cfg.plant);
-  return control::DepthAutopilot(
-      sim::depth_autopilot_params(sim_cfg, {.min_dt_s = svc.min_dt_s, .max_dt_s = svc.max_dt_s}),
-      sim::design_input_matrix(plant_model, sim_cfg.scenario.uncertainty_au));
-}
-
 AutopilotNode::AutopilotNode(const node::CommonOptions& common, const std::string& source_id,
-                             const sim::SimConfig& sim_cfg, const node::AutopilotServiceParams& svc)
+                             const sim::SimConfig& sim_cfg, const node::AutopilotServiceParams& svc,
+                             node::StampLimits stamp_limits)
     : common_(common),
       dds_(common),
       mode_reader_(dds_.reader(dds_.event)),
@@ -46,7 +41,8 @@ AutopilotNode::AutopilotNode(const node::CommonOptions& common, const std::strin
   lanes_.reserve(common.vehicle_ids.size());
   for (const auto& id : common.vehicle_ids) {
     lane_index_.emplace(id, lanes_.size());
-    lanes_.emplace_back(id, source_id, make_depth_autopilot(sim_cfg, svc), svc, wire_limits, fleet);
+    lanes_.emplace_back(id, source_id, make_depth_autopilot(sim_cfg, svc), svc, wire_limits, stamp_limits,
+                        fleet);
   }
   waitset_.attach(reference_ready_);
   waitset_.attach(mode_ready_);
@@ -125,23 +121,27 @@ void AutopilotNode::count_write_failure(const dds::WriteStatus& w, const char* t
 
 void AutopilotNode::take_references_locked() {
   const auto now_ns = dds::wall_clock_ns();
-  const auto rc = references_.take_each(reference_reader_.handle(), [&](const dive_DepthReference& r) {
-    if (auto* lane = lane_for(r.vehicle_id, sizeof r.vehicle_id)) lane->on_reference(r, now_ns);
+  const auto rc = references_.take_each(reference_reader_.handle(), [&](const dive_DepthReference& r,
+                                                                        const dds_sample_info_t& info) {
+    if (auto* lane = lane_for(r.vehicle_id, sizeof r.vehicle_id)) lane->on_reference(r, now_ns, origin_of(info));
   });
   if (rc < 0) count_take_error(rc, "dive/depth_reference");
 }
 
 void AutopilotNode::take_mode_locked() {
-  const auto rc = events_.take_each(mode_reader_.handle(), [&](const dive_SupervisorEvent& e) {
-    if (auto* lane = lane_for(e.vehicle_id, sizeof e.vehicle_id)) lane->on_mode(e);
+  const auto now_ns = dds::wall_clock_ns();
+  const auto rc = events_.take_each(mode_reader_.handle(), [&](const dive_SupervisorEvent& e,
+                                                               const dds_sample_info_t& info) {
+    if (auto* lane = lane_for(e.vehicle_id, sizeof e.vehicle_id)) lane->on_mode(e, now_ns, origin_of(info));
   });
   if (rc < 0) count_take_error(rc, "dive/supervisor_event");
 }
 
 void AutopilotNode::take_states_locked() {
-  const auto rc = states_.take_each(state_reader_.handle(), [&](const dive_VehicleState& s) {
+  const auto rc = states_.take_each(state_reader_.handle(), [&](const dive_VehicleState& s,
+                                                                const dds_sample_info_t& info) {
     auto* lane = lane_for(s.vehicle_id, sizeof s.vehicle_id);
-    if (lane == nullptr || !lane->on_state(s, dds::wall_clock_ns())) return;
+    if (lane == nullptr || !lane->on_state(s, dds::wall_clock_ns(), origin_of(info))) return;
     if (const auto w = command_writer_.try_write(lane->command()); w) {
       lane->command_written();
       answered_.store(true, std::memory_order_relaxed);

@@ -44,14 +44,10 @@
 
 namespace dive::autopilot {
 
-// The DepthAutopilot dive-autopilot runs for a configuration: the law of sim.yaml / autopilot.yaml
-// and the services.yaml dt policy. Shared with the test that flies the same case in batch.
-control::DepthAutopilot make_depth_autopilot(const sim::SimConfig& sim_cfg, const node::AutopilotServiceParams& svc);
-
 class AutopilotNode {
  public:
   AutopilotNode(const node::CommonOptions& common, const std::string& source_id, const sim::SimConfig& sim_cfg,
-                const node::AutopilotServiceParams& svc);
+                const node::AutopilotServiceParams& svc, node::StampLimits stamp_limits);
   ~AutopilotNode();
   AutopilotNode(const AutopilotNode&) = delete;
   AutopilotNode& operator=(const AutopilotNode&) = delete;

@@ -19,8 +19,9 @@ int main(int argc, char** argv) {
   if (const int rc = dive::node::check_security(common, "autopilot", "dive-autopilot")) return rc;
   try {
     const auto sim_cfg = dive::config::load_sim_config(common.config_dir);
-    const auto svc = dive::node::load_service_config(common.config_dir).autopilot;
-    dive::autopilot::AutopilotNode node(common, source_id, sim_cfg, svc);
+    const auto cfg = dive::node::load_service_config(common.config_dir);
+    dive::autopilot::AutopilotNode node(common, source_id, sim_cfg, cfg.autopilot,
+                                        dive::node::stamp_limits(cfg.wire.max_clock_skew_s));
     if (const int rc = dive::node::enter_realtime(common, "autopilot", "dive-autopilot")) return rc;
     node.run();
   } catch (const dive::config::ConfigError& e) {

@@ -22,7 +22,8 @@ class TakeBuffer {
   TakeBuffer& operator=(const TakeBuffer&) = delete;
 
   // Takes everything `reader` holds, kBatch at a time (the reader's history depth bounds the loop),
-  // and calls on_sample(const T&) for each valid sample, oldest first per instance. Returns the
+  // and calls on_sample(const T&, const dds_sample_info_t&) for each valid sample, oldest first per
+  // instance (the info names its writer and instance, what seq progress is kept by). Returns the
   // number taken, or dds_take's negative code (the samples of earlier batches were delivered).
   template <typename OnSample>
   dds_return_t take_each(dds_entity_t reader, OnSample&& on_sample) {
@@ -31,7 +32,8 @@ class TakeBuffer {
       const dds_return_t n = dds_take(reader, ptrs_.data(), infos_.data(), kBatch, static_cast<std::uint32_t>(kBatch));
       if (n < 0) return n;
       for (dds_return_t i = 0; i < n; ++i)
-        if (infos_[static_cast<std::size_t>(i)].valid_data) on_sample(data_[static_cast<std::size_t>(i)]);
+        if (const auto& info = infos_[static_cast<std::size_t>(i)]; info.valid_data)
+          on_sample(data_[static_cast<std::size_t>(i)], info);
       total += n;
       if (static_cast<std::size_t>(n) < kBatch) return total;
     }

@@ -107,13 +107,15 @@ def divectl_exit_codes(args):
 
 # Issue 3: every rejected bad input, published straight onto the topics by raw_publisher (divectl
 # refuses these before publishing), is counted and named, and the plant never moves because of it.
-BAD_REFERENCES = [  # (target m, stamp age s, pattern the autopilot's last_reject_reason must match)
-    ("nan", 0, r"not finite"),
-    ("inf", 0, r"not finite"),
-    ("-inf", 0, r"not finite"),
-    ("-5", 0, r"-5(\.0+)? m outside"),
-    ("1000", 0, r"1000(\.0+)? m outside"),  # services.yaml: max_depth_m 300
-    ("10", 3600, r"stale .*\b36\d\d(\.\d+)? s"),  # a valid depth, stamped an hour ago
+BAD_REFERENCES = [  # (target m, stamp options, pattern the autopilot's last_reject_reason must match)
+    ("nan", [], r"not finite"),
+    ("inf", [], r"not finite"),
+    ("-inf", [], r"not finite"),
+    ("-5", [], r"-5(\.0+)? m outside"),
+    ("1000", [], r"1000(\.0+)? m outside"),  # services.yaml: max_depth_m 300
+    ("10", ["--stale-s", "3600"], r"stale .*\b36\d\d(\.\d+)? s"),  # a valid depth, stamped an hour ago
+    # A valid depth stamped an hour ahead of the autopilot's clock (services.yaml wire.max_clock_skew_s 1 s).
+    ("10", ["--ahead-s", "3600"], r"stamp_ns is 3[56]\d\d(\.\d+)? s ahead of the receiver.s clock"),
 ]
 AT_REST_M = 1e-9
 
@@ -132,8 +134,8 @@ def rejects_bad_references(args):
         st = wait_until("an autopilot status", lambda: rejected_at_least(0), 60)
         assert st["autopilot"]["references_rejected"] == 0, st
         first_step = s.state()["step"]
-        for i, (target, age_s, reason) in enumerate(BAD_REFERENCES, start=1):
-            argv = ["--stale-s", str(age_s), "--", target]  # "--": "-5" is the target, not an option
+        for i, (target, stamp_options, reason) in enumerate(BAD_REFERENCES, start=1):
+            argv = [*stamp_options, "--", target]  # "--": "-5" is the target, not an option
             r = s.raw("reference", *argv)
             assert r.returncode == 0, (argv, r.returncode, r.stderr)
             ap = wait_until(f"reject #{i} ({argv})", lambda: rejected_at_least(i), 60)["autopilot"]
@@ -159,6 +161,27 @@ def rejects_bad_references(args):
         rc, st = s.status()
         assert rc == 0 and st["autopilot"]["references_rejected"] == len(BAD_REFERENCES), st
         print(f"valid reference accepted: depth {v['depth_m']:.3f} m at step {v['step']}")
+
+        # One writer whose seq goes back: request 7001 (seq 5) is the mission, then 7002 from the same
+        # writer with seq 4 is refused with its reason and the mission stays.
+        rejects = len(BAD_REFERENCES)
+        r = s.raw("reference", "--request-id", "7001", "--seq", "5", "--then-seq", "4", "--", "12")
+        assert r.returncode == 0, (r.returncode, r.stderr)
+        ap = wait_until("the seq going back refused", lambda: rejected_at_least(rejects + 1), 60)["autopilot"]
+        assert ap["references_rejected"] == rejects + 1, ap
+        assert re.search(r"seq 4 not above the writer's last 5", ap["last_reject_reason"]), ap
+        assert ap["reference_request_id"] == 7001 and abs(ap["target_depth_m"] - 12) < 1e-9, ap
+        # A new writer (another process) starting again at seq 1 is accepted.
+        r = s.raw("reference", "--request-id", "7003", "--", "8")
+        assert r.returncode == 0, (r.returncode, r.stderr)
+
+        def took_new_writer():
+            rc, st = s.status()
+            return st["autopilot"] if rc == 0 and st["autopilot"]["reference_request_id"] == 7003 else None
+
+        ap = wait_until("the new writer's seq 1 accepted", took_new_writer, 60)
+        assert ap["references_rejected"] == rejects + 1 and abs(ap["target_depth_m"] - 8) < 1e-9, ap
+        print(f"seq going back refused ('{ap['last_reject_reason']}'), a new writer from seq 1 accepted")
     finally:
         s.close()
 

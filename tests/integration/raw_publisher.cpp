@@ -1,13 +1,15 @@
 // raw_publisher: test-only fault injector. Publishes samples the services must reject, straight
 // onto the topics (divectl refuses these values before publishing, so it cannot send them):
 //
-//   raw_publisher [--domain D --vehicle V --config DIR] reference nan|inf|-5|1000|10 [--stale-s 3600]
-//                 [--request-id N]
+//   raw_publisher [--domain D --vehicle V --config DIR] reference nan|inf|-5|1000|10 [--stale-s 3600 |
+//                 --ahead-s 3600] [--request-id N] [--seq N [--then-seq M]]
 //   raw_publisher [...] command --bow nan --stern 0 [--count 5] [--source-id fuzz]
 //
 // `reference` writes one DepthReference (target as given, parsed with strtod so nan/inf/-inf
-// work; --stale-s back-dates stamp_ns) once the autopilot's reader is matched, and waits for its
-// acknowledgement. `command` writes --count HydroplaneCommands, each answering the latest plant
+// work; --stale-s back-dates stamp_ns, --ahead-s dates it in the future) once the autopilot's reader is
+// matched, and waits for its acknowledgement. --then-seq: once the autopilot's status has answered that
+// request (accepted or rejected), the same writer writes it again as request id + 1 with seq M (a seq
+// that does not move forward when M <= N). `command` writes --count HydroplaneCommands, each answering the latest plant
 // step read from the state topic (so lockstep would accept it if it were valid), one per new
 // state so none is overwritten in the plant's keep-last reader. Exit: 0 written and acknowledged,
 // 1 not acknowledged or no new state in time, 2 usage, 3 no peer discovered.
@@ -42,12 +44,22 @@ std::optional<double> parse_double(const std::string& text) {
   return v;
 }
 
-int publish_reference(const dive::node::CommonOptions& o, double target_m, double stale_s,
-                      std::optional<std::uint64_t> request_id, dds::Duration timeout) {
+struct ReferenceArgs {
+  double target_m = 0.0;
+  double stale_s = 0.0, ahead_s = 0.0;
+  std::optional<std::uint64_t> request_id;
+  std::uint64_t seq = 1;
+  std::optional<std::uint64_t> then_seq;
+};
+
+int publish_reference(const dive::node::CommonOptions& o, const ReferenceArgs& a, dds::Duration timeout) {
   const auto qos = dds::load_qos_profiles(o.config_dir + "/qos.yaml");
   auto participant = dive::node::make_participant(o);
   auto topic = dds::make_topic<dive_DepthReference>(participant, qos);
+  auto status_topic = dds::make_topic<dive_AutopilotStatus>(participant, qos);
   dds::Writer<dive_DepthReference> writer(participant, topic, dds::profile_for<dive_DepthReference>(qos));
+  dds::Reader<dive_AutopilotStatus> status_reader(participant, status_topic,
+                                                  dds::profile_for<dive_AutopilotStatus>(qos));
   if (!writer.wait_for_readers(1, timeout)) {
     std::fprintf(stderr, "raw_publisher: no DepthReference reader on domain %d\n", o.domain);
     return kNoPeer;
@@ -55,17 +67,51 @@ int publish_reference(const dive::node::CommonOptions& o, double target_m, doubl
   dive_DepthReference ref{};
   dds::set_string(ref.vehicle_id, o.vehicle_id);
   const std::int64_t now = dds::wall_clock_ns();
-  ref.stamp_ns = now - static_cast<std::int64_t>(stale_s * 1e9);
-  ref.request_id = request_id.value_or(static_cast<std::uint64_t>(now));
-  ref.seq = 1;
-  ref.target_depth_m = target_m;
+  ref.stamp_ns = now - static_cast<std::int64_t>(a.stale_s * 1e9) + static_cast<std::int64_t>(a.ahead_s * 1e9);
+  ref.request_id = a.request_id.value_or(static_cast<std::uint64_t>(now));
+  ref.seq = a.seq;
+  ref.target_depth_m = a.target_m;
   writer.write(ref);
   if (!writer.wait_for_acks(timeout)) {
     std::fprintf(stderr, "raw_publisher: reference not acknowledged\n");
     return kFailed;
   }
-  std::printf("reference request %llu target %g m stamp %.1f s ago: acknowledged\n",
-              static_cast<unsigned long long>(ref.request_id), target_m, stale_s);
+  std::printf("reference request %llu seq %llu target %g m stamp %.1f s ago: acknowledged\n",
+              static_cast<unsigned long long>(ref.request_id), static_cast<unsigned long long>(ref.seq), a.target_m,
+              a.stale_s - a.ahead_s);
+  if (!a.then_seq) return kOk;
+
+  // The reference reader keeps only the latest sample: the second must not overwrite the first before
+  // the autopilot took it, so wait until its status names the first request (accepted or rejected).
+  dds::WaitSet waitset(participant);
+  dds::ReadCondition status_ready(status_reader);
+  waitset.attach(status_ready);
+  const auto deadline = Clock::now() + timeout;
+  bool answered = false;
+  while (!answered) {
+    for (const auto& st : status_reader.take())
+      if (dds::get_string(st.vehicle_id) == o.vehicle_id &&
+          (st.reference_request_id == ref.request_id || st.rejected_request_id == ref.request_id))
+        answered = true;
+    if (answered) break;
+    const auto left = deadline - Clock::now();
+    if (left <= Clock::duration::zero()) {
+      std::fprintf(stderr, "raw_publisher: no autopilot status answered request %llu\n",
+                   static_cast<unsigned long long>(ref.request_id));
+      return kFailed;
+    }
+    waitset.wait(std::chrono::duration_cast<dds::Duration>(left));
+  }
+  ref.request_id += 1;
+  ref.seq = *a.then_seq;
+  ref.stamp_ns = dds::wall_clock_ns();
+  writer.write(ref);
+  if (!writer.wait_for_acks(timeout)) {
+    std::fprintf(stderr, "raw_publisher: second reference not acknowledged\n");
+    return kFailed;
+  }
+  std::printf("reference request %llu seq %llu from the same writer: acknowledged\n",
+              static_cast<unsigned long long>(ref.request_id), static_cast<unsigned long long>(ref.seq));
   return kOk;
 }
 
@@ -140,12 +186,19 @@ int main(int argc, char** argv) {
   app.add_option("--timeout-s", timeout_s, "Discovery / acknowledgement / state timeout")->check(CLI::PositiveNumber);
 
   std::string target_text;
-  double stale_s = 0.0;
+  ReferenceArgs ref_args;
   auto* ref = app.add_subcommand("reference", "Publish one DepthReference");
   ref->add_option("target", target_text, "Target depth in m (nan, inf, -inf accepted)")->required();
-  ref->add_option("--stale-s", stale_s, "Back-date stamp_ns by this many seconds")->check(CLI::NonNegativeNumber);
-  std::optional<std::uint64_t> request_id;  // default: the wall-clock stamp, as divectl does
-  ref->add_option("--request-id", request_id, "request_id field (any value: ids need not be monotonic)");
+  auto* stale = ref->add_option("--stale-s", ref_args.stale_s, "Back-date stamp_ns by this many seconds")
+                    ->check(CLI::NonNegativeNumber);
+  ref->add_option("--ahead-s", ref_args.ahead_s, "Date stamp_ns this many seconds in the future")
+      ->check(CLI::NonNegativeNumber)
+      ->excludes(stale);
+  // default: the wall-clock stamp, as divectl does
+  ref->add_option("--request-id", ref_args.request_id, "request_id field (any value: ids need not be monotonic)");
+  ref->add_option("--seq", ref_args.seq, "seq field of the (first) reference")->capture_default_str();
+  ref->add_option("--then-seq", ref_args.then_seq,
+                  "Once the autopilot answered it, write it again from the same writer with this seq");
 
   std::string bow_text = "0", stern_text = "0", source_id = "fuzz";
   int count = 1;
@@ -165,7 +218,8 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "raw_publisher: '%s' is not a number\n", target_text.c_str());
         return kUsage;
       }
-      return publish_reference(common, *target, stale_s, request_id, timeout);
+      ref_args.target_m = *target;
+      return publish_reference(common, ref_args, timeout);
     }
     const auto bow = parse_double(bow_text), stern = parse_double(stern_text);
     if (!bow || !stern) {

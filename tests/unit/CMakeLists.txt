@@ -114,6 +114,12 @@ if(TARGET dive_node)
   dive_add_gtest(realtime_test realtime_test.cpp LINK dive_node DEFINITIONS DIVE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 endif()
 
+# dive-autopilot's lane refusing future stamps and seq/step going back per writer, accepting new writers.
+if(TARGET dive_autopilot_lane)
+  dive_add_gtest(autopilot_lane_test autopilot_lane_test.cpp LINK dive_autopilot_lane
+                 DEFINITIONS DIVE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+endif()
+
 # Issue 12: divectl watch --fleet's lost-sample and mode accounting (services/divectl/fleet_tally.hpp).
 if(TARGET divectl_fleet_tally)
   dive_add_gtest(fleet_tally_test fleet_tally_test.cpp LINK divectl_fleet_tally)
