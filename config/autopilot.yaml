@@ -29,6 +29,8 @@ command_generator:            # eq (33): (s^2 + 2 zeta1 w1 s + w1^2)(s^2 + 2 zet
   zeta1: 1.0
   omega2_radps: 0.1
   zeta2: 1.0
+  handback_landing_s: 2.0     # after a hand-back, the reference moves to a course that lands on the target
+                              # over this long (a few degrees of braking plane, far below 2 deg per step)
 
 estimator:                    # what the law sees of the vehicle (issue 13; docs/soak.md, "Sensor noise")
   kind: none                  # none: the measurement itself (the paper assumes perfect measurements);

@@ -97,6 +97,7 @@ void read_command_generator(ParamReader r, control::CommandGeneratorParams& c) {
   r.number("zeta1", c.zeta1, 1e-3, 100.0, "1");
   r.number("omega2_radps", c.omega2_radps, 1e-4, 100.0, "rad/s");
   r.number("zeta2", c.zeta2, 1e-3, 100.0, "1");
+  r.number("handback_landing_s", c.handback_landing_s, 0.01, 600.0, "s");
   r.reject_unknown();
 }
 

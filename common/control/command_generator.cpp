@@ -8,7 +8,7 @@ namespace dive::control {
 std::string CommandGeneratorParams::validate() const {
   std::ostringstream err;
   for (auto [v, name] : {std::pair{omega1_radps, "omega1_radps"}, {omega2_radps, "omega2_radps"},
-                         {zeta1, "zeta1"}, {zeta2, "zeta2"}})
+                         {zeta1, "zeta1"}, {zeta2, "zeta2"}, {handback_landing_s, "handback_landing_s"}})
     if (!(std::isfinite(v) && v > 0.0)) {
       err << name << " must be a finite number > 0";
       break;

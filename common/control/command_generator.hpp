@@ -14,6 +14,10 @@ namespace dive::control {
 struct CommandGeneratorParams {
   double omega1_radps = 0.1, zeta1 = 1.0;
   double omega2_radps = 0.1, zeta2 = 1.0;
+  // After a hand-back the reference moves from where it agrees with the backup's planes to where it lands
+  // on the target (DepthAutopilot::restart_reference) over this long: a braking change of a few degrees
+  // of plane then arrives in steps far below the hand-back gate's bumpless bound.
+  double handback_landing_s = 2.0;
   [[nodiscard]] std::string validate() const;
 };
 

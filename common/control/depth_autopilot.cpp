@@ -1,5 +1,6 @@
 #include "control/depth_autopilot.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "model/units.hpp"
@@ -50,19 +51,34 @@ void DepthAutopilot::initialise(const Vector4& x, const model::PlaneAngles& appl
   law_.reset(x);
   law_.set_command(Vector2(applied.bow_rad, applied.stern_rad) / kRadPerDeg);
   if (!target_ft_) target_ft_ = x(0);
-  restart_reference(x);
+  restart_reference(x, 1.0);
 }
 
-void DepthAutopilot::restart_reference(const Vector4& x) {
+void DepthAutopilot::track_applied(bool tracking) {
+  if (tracking_ && !tracking) since_handback_s_ = 0.0;
+  if (tracking) since_handback_s_.reset();
+  tracking_ = tracking;
+}
+
+void DepthAutopilot::restart_reference(const Vector4& x, double landing_weight) {
   const double depth_ft = x(0), rate_ftps = x(2), target_ft = *target_ft_;
   const double preferred_ft = depth_ft + 2.0 * p_.law.zeta1 * rate_ftps / p_.law.omega1_radps;
+  if (landing_weight <= 0.0) {
+    generator_.reset(preferred_ft, rate_ftps);
+    return;
+  }
   Vector6 start;
   start << 0.0, rate_ftps, 0.0, 0.0, depth_ft - target_ft, rate_ftps;
   constexpr Eigen::Index kReferenceDepth = 0;
   const double preferred_offset_ft = preferred_ft - target_ft;
   const double offset_ft = landing_.solve(start, kReferenceDepth, preferred_offset_ft);
   // The preferred value itself when it lands (no round trip through the offset: bit-identical).
-  generator_.reset(offset_ft == preferred_offset_ft ? preferred_ft : target_ft + offset_ft, rate_ftps);
+  if (offset_ft == preferred_offset_ft) {
+    generator_.reset(preferred_ft, rate_ftps);
+    return;
+  }
+  const double weight = std::min(landing_weight, 1.0);
+  generator_.reset(target_ft + preferred_offset_ft + weight * (offset_ft - preferred_offset_ft), rate_ftps);
 }
 
 DepthAutopilot::Output DepthAutopilot::update(const Sample& sample) {
@@ -87,7 +103,11 @@ DepthAutopilot::Output DepthAutopilot::update(const Sample& sample) {
     if (tracking_) {
       law_.set_command(Vector2(sample.applied.bow_rad, sample.applied.stern_rad) / kRadPerDeg);
       // The law agrees with the planes it is handed, and takes them over on a course to the target.
-      restart_reference(x);
+      restart_reference(x, 0.0);
+    } else if (since_handback_s_) {
+      *since_handback_s_ += tick.dt_s;
+      restart_reference(x, *since_handback_s_ / p_.command.handback_landing_s);
+      if (*since_handback_s_ >= p_.command.handback_landing_s) since_handback_s_.reset();
     }
     reference_ft = generator_.reference();
     // The generator steps first: it needs nothing of the law, so its serial RK4 overlaps the law's in

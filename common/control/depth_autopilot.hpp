@@ -58,7 +58,7 @@ class DepthAutopilot {
   void set_target(double target_ft, double max_rate_ftps);
   // Hand-back: while true (the backup drives) the law takes the applied planes as its command and the
   // generator follows the vehicle; false (NOMINAL) = the law drives.
-  void track_applied(bool tracking) { tracking_ = tracking; }
+  void track_applied(bool tracking);
   // Forget the vehicle's time: the next sample initialises as the first (the mission stays).
   void reset() { clock_.forget(); }
 
@@ -74,10 +74,16 @@ class DepthAutopilot {
  private:
   void initialise(const Vector4& x, const model::PlaneAngles& applied);
   // Restarts the generator where the vehicle is and moves: h_r = h + 2 zeta h' / omega asks the law's
-  // reference model for no acceleration at the current motion, unless its response from there would run
-  // through the target; then h_r stands back as far as it takes to land on it (landing_reference.hpp, on
-  // the generator followed by the reference model).
-  void restart_reference(const Vector4& x);
+  // reference model for no acceleration at the current motion, so the law agrees with the planes it is
+  // handed. With `land`, unless its response from there would run through the target; then h_r stands
+  // back as far as it takes to land on it (landing_reference.hpp, on the generator followed by the
+  // reference model). Landing is for a start or a restart against a moving vehicle, and after the
+  // hand-back, not while the law tracks: a braking h_r makes it ask for other planes than the backup's
+  // (the hand-back gate would compare a command masked by the applied planes), and switched on at the
+  // hand-back at once it is a 3 deg plane step mid-dive, hence the ramp.
+  // landing_weight blends the two: 0 = agree with the planes, 1 = land (after a hand-back it ramps up
+  // over command.handback_landing_s).
+  void restart_reference(const Vector4& x, double landing_weight);
 
   DepthAutopilotParams p_;
   L1Autopilot law_;
@@ -88,6 +94,7 @@ class DepthAutopilot {
   std::optional<double> target_ft_;  // none until a mission or the first sample (then: hold depth)
   std::optional<Vector4> last_x_;    // the last state the law saw (estimated)
   bool tracking_ = false;
+  std::optional<double> since_handback_s_;  // time flown since the hand-back while the landing ramps up
 };
 
 // A plane command in controller degrees as the planes take it (rad).
