@@ -25,10 +25,8 @@ faults:
     - {at_s: 1650, action: pause, target: dive-record, for_wall_s: 0.1}
 pass:
   max_detection_s: 1.0
-  max_settled_error_m: 1.0    # 200 s after each command, and after each mission re-send to a restarted
-                              # autopilot (it starts a new reference from where the vehicle is: a mid-dive
-                              # restart overshoots up to 1.3 m while it arrests the descent; the summary's
-                              # max_error_settle_after_command_m shows it: 0.8-1.08 m after issue 11)
+  max_settled_error_m: 0.6    # |h - target| from 200 s after each operator command, restarts included
+  max_beyond_target_m: 0.3    # the peak past the target, whenever it comes (a restart, a hand-back)
   max_pitch_deg: 2.0
   final_mode: NOMINAL
   max_backup_fraction: 0.15
