@@ -31,6 +31,9 @@ security:                     # DDS Security (docs/security.md); --keystore/DIVE
 wire:                         # what every receiver holds samples from the wire to (docs/wire-validation.md)
   max_clock_skew_s: 1.0       # a stamp this far ahead of the receiver's wall clock is refused: hosts need clocks
                               # synchronised (NTP) well within it; 0.001..60 s
+recorder:                     # only with --wait-for-recorder (the soak harness passes it when dive-record runs)
+  match_timeout_s: 10.0       # plant, autopilot and watchdog write nothing until the recorder's readers match their
+                              # writers, or this long (then they log and write anyway); 0.1..600 s
 realtime:                     # only with --realtime / DIVE_REALTIME (docs/realtime.md); refused (exit 2) without CAP_SYS_NICE
   plant:                      # the vehicle's clock: its period jitter is everyone's, so the highest priority
     priority: 80              # SCHED_FIFO 1..99 of the loop thread

@@ -140,6 +140,9 @@ void read_realtime_service(config::ParamReader& section, const std::string& serv
 // A bound below a millisecond would refuse the stamps of hosts NTP keeps in step; beyond a minute it
 // would refuse nothing a clock can be wrong by and still be called synchronised.
 constexpr double kMaxClockSkewMinS = 0.001, kMaxClockSkewMaxS = 60.0;
+// Below a tenth of a second no discovery with DDS Security completes, so the wait would only delay and log;
+// beyond ten minutes a service would sit out most of a soak's fault schedule without writing.
+constexpr double kRecorderMatchMinS = 0.1, kRecorderMatchMaxS = 600.0;
 
 void read_realtime(config::ParamReader& root, RealtimeServicesParams& r) {
   auto section = root.child("realtime");
@@ -207,6 +210,9 @@ ServiceConfig load_service_config(const std::string& dir) {
   auto w = root.child("wire");
   w.number("max_clock_skew_s", c.wire.max_clock_skew_s, kMaxClockSkewMinS, kMaxClockSkewMaxS, "s");
   w.reject_unknown();
+  auto rec = root.child("recorder");
+  rec.number("match_timeout_s", c.recorder.match_timeout_s, kRecorderMatchMinS, kRecorderMatchMaxS, "s");
+  rec.reject_unknown();
   root.reject_unknown();
   if (c.autopilot.min_dt_s >= c.autopilot.max_dt_s)
     fail(file, "autopilot.min_dt_s", num(c.autopilot.min_dt_s) + " s is not below autopilot.max_dt_s",

@@ -57,6 +57,14 @@ struct WireParams {
   double max_clock_skew_s = 1.0;
 };
 
+// --wait-for-recorder (node/recorder_wait.hpp): how long a service waits for dive-record's readers on its
+// writers before its first write. A restarted service on a loaded host with DDS Security on was matched by
+// the running recorder within about a second; 10 s leaves room for that and still bounds how long a lockstep
+// plant waits for a restarted watchdog whose recorder never comes.
+struct RecorderWaitParams {
+  double match_timeout_s = 10.0;
+};
+
 // DDS Security defaults for every program (the --keystore / --insecure options and their env vars
 // override them, see node/cli_options.hpp).
 struct SecurityParams {
@@ -81,6 +89,7 @@ struct ServiceConfig {
   SecurityParams security;
   RealtimeServicesParams realtime;
   WireParams wire;
+  RecorderWaitParams recorder;
 };
 
 // Reads <dir>/services.yaml over the defaults; throws config::ConfigError naming the key. Also loads

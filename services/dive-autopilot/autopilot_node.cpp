@@ -8,6 +8,7 @@
 #include "dds/error.hpp"
 #include "dds/strings.hpp"
 #include "model/units.hpp"
+#include "node/recorder_wait.hpp"
 #include "node/wire.hpp"
 
 namespace dive::autopilot {
@@ -46,13 +47,6 @@ AutopilotNode::AutopilotNode(const node::CommonOptions& common, const std::strin
   }
   waitset_.attach(reference_ready_);
   waitset_.attach(mode_ready_);
-  // Last: from here on the listener may run (on Cyclone's thread) and every member it touches exists.
-  dds_listener_t* listener = dds_create_listener(this);
-  if (listener == nullptr) throw std::runtime_error("dds_create_listener failed");
-  dds_lset_data_available(listener, &AutopilotNode::on_state_available);
-  const dds_return_t rc = dds_set_listener(state_reader_.handle(), listener);
-  dds_delete_listener(listener);  // dds_set_listener copied it
-  dds::check(rc, "dds_set_listener", state_reader_.topic_name());
   if (fleet)
     spdlog::info("dive-autopilot: {} vehicles ({} .. {}) domain {}, au {}, Gamma {}, sub-step {} s", lanes_.size(),
                  common.vehicle_ids.front(), common.vehicle_ids.back(), common.domain,
@@ -73,7 +67,29 @@ void AutopilotNode::on_state_available(dds_entity_t /*reader*/, void* self) {
   node->service_inputs_locked();
 }
 
+void AutopilotNode::wait_for_recorder(double timeout_s) {
+  (void)node::wait_for_recorder("dive-autopilot", dds_.participant, {&command_writer_, &status_writer_}, timeout_s,
+                                [this] { return shutdown_.requested(); });
+}
+
+// From here on states are answered on Cyclone's thread, and run() exists: every member the listener
+// touches exists. Not in the constructor, so that wait_for_recorder() comes before the first answer.
+void AutopilotNode::answer_states_on_arrival() {
+  dds_listener_t* listener = dds_create_listener(this);
+  if (listener == nullptr) throw std::runtime_error("dds_create_listener failed");
+  dds_lset_data_available(listener, &AutopilotNode::on_state_available);
+  const dds_return_t rc = dds_set_listener(state_reader_.handle(), listener);
+  dds_delete_listener(listener);  // dds_set_listener copied it
+  dds::check(rc, "dds_set_listener", state_reader_.topic_name());
+}
+
 void AutopilotNode::run() {
+  answer_states_on_arrival();
+  {
+    // The states that came before the listener (a data_available already raised may not call it again).
+    const std::lock_guard lock(lanes_mutex_);
+    service_inputs_locked();
+  }
   const auto wait = heartbeat_.enabled() ? std::chrono::milliseconds(common_.heartbeat_interval_ms) : kIdleWait;
   while (!shutdown_.requested()) {
     waitset_.wait(wait);

@@ -51,11 +51,18 @@ class AutopilotNode {
   ~AutopilotNode();
   AutopilotNode(const AutopilotNode&) = delete;
   AutopilotNode& operator=(const AutopilotNode&) = delete;
+  // Returns once dive-record's readers are matched on the command and status writers
+  // (node/recorder_wait.hpp), after `timeout_s` (logged), or on SIGINT/SIGTERM. Called before run(), which
+  // answers the first state: a restarted autopilot's writers are new DDS writers, and what each writes
+  // before the recorder matches it is missing from the soak's accounting. A restarted autopilot is not in
+  // control meanwhile: the watchdog's backup answers the plant.
+  void wait_for_recorder(double timeout_s);
   // Runs until SIGINT/SIGTERM.
   void run();
 
  private:
   static void on_state_available(dds_entity_t reader, void* self);
+  void answer_states_on_arrival();
   // Under lanes_mutex_: references, then supervisor events, then states (answered), each dispatched.
   void service_inputs_locked();
   void take_references_locked();

@@ -14,6 +14,10 @@ int main(int argc, char** argv) {
   dive::node::add_common_options(app, common);
   std::string source_id = "l1";
   app.add_option("--source-id", source_id, "Source id stamped on commands")->capture_default_str();
+  bool wait_for_recorder = false;
+  app.add_flag("--wait-for-recorder", wait_for_recorder,
+               "Answer no state until dive-record is matched on the command and status writers, or for services.yaml "
+               "recorder.match_timeout_s (a soak's recording then holds every sample a restarted autopilot writes)");
   CLI11_PARSE(app, argc, argv);
   dive::node::apply_logging(common);
   if (const int rc = dive::node::check_security(common, "autopilot", "dive-autopilot")) return rc;
@@ -23,6 +27,7 @@ int main(int argc, char** argv) {
     dive::autopilot::AutopilotNode node(common, source_id, sim_cfg, cfg.autopilot,
                                         dive::node::stamp_limits(cfg.wire.max_clock_skew_s));
     if (const int rc = dive::node::enter_realtime(common, "autopilot", "dive-autopilot")) return rc;
+    if (wait_for_recorder) node.wait_for_recorder(cfg.recorder.match_timeout_s);
     node.run();
   } catch (const dive::config::ConfigError& e) {
     spdlog::error("{}", e.what());

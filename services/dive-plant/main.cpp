@@ -33,7 +33,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1e9));
   bool wait_for_recorder = false;
   app.add_flag("--wait-for-recorder", wait_for_recorder,
-               "Publish the first state only once dive-record is matched (a soak's recording then holds every state)");
+               "Publish the first state only once dive-record is matched, or after services.yaml recorder.match_timeout_s "
+               "(a soak's recording then holds every state)");
   CLI11_PARSE(app, argc, argv);
   dive::node::apply_logging(common);
   if (const int rc = dive::node::check_security(common, "plant", "dive-plant")) return rc;
@@ -55,7 +56,7 @@ int main(int argc, char** argv) {
         environment_file.empty() ? dive::config::EnvironmentConfig{} : dive::config::load_environment(environment_file);
     dive::plant::PlantNode node(common, sim_cfg, svc, environment, hold_at_s, service_config.wire);
     if (const int rc = dive::node::enter_realtime(common, "plant", "dive-plant")) return rc;
-    if (wait_for_recorder) node.wait_for_recorder();
+    if (wait_for_recorder) node.wait_for_recorder(service_config.recorder.match_timeout_s);
     node.run(max_steps);
   } catch (const dive::config::ConfigError& e) {
     spdlog::error("{}", e.what());

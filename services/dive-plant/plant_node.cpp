@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "dds/strings.hpp"
+#include "node/recorder_wait.hpp"
 
 namespace dive::plant {
 
@@ -22,22 +23,6 @@ std::vector<PlantLane> make_lanes(const node::CommonOptions& common, const model
     lanes.emplace_back(id, fleet ? "[" + id + "] " : std::string{}, lane_world(world, i), svc, speed_ftps, sequenced);
   }
   return lanes;
-}
-
-// dive-record's readers keep every sample (history keep_all) and no other reader of the state topic does.
-bool keep_all_reader_matched(const dds::WriterBase& writer) {
-  std::vector<dds_instance_handle_t> readers(64);
-  const dds_return_t n = dds_get_matched_subscriptions(writer.handle(), readers.data(), readers.size());
-  for (dds_return_t i = 0; i < std::min<dds_return_t>(n, static_cast<dds_return_t>(readers.size())); ++i) {
-    dds_builtintopic_endpoint_t* reader = dds_get_matched_subscription_data(writer.handle(), readers[i]);
-    if (reader == nullptr) continue;  // unmatched since
-    dds_history_kind_t kind = DDS_HISTORY_KEEP_LAST;
-    std::int32_t depth = 0;
-    const bool keep_all = dds_qget_history(reader->qos, &kind, &depth) && kind == DDS_HISTORY_KEEP_ALL;
-    dds_builtintopic_free_endpoint(reader);
-    if (keep_all) return true;
-  }
-  return false;
 }
 
 std::vector<std::pair<std::string, std::size_t>> index_lanes(const std::vector<PlantLane>& lanes) {
@@ -353,20 +338,9 @@ bool PlantNode::held(PlantLane& lane) {
   return false;
 }
 
-void PlantNode::wait_for_recorder() {
-  spdlog::info("dive-plant: waiting for the recorder (a state reader keeping every sample) before the first state");
-  dds::WaitSet matched(link_.participant);
-  const auto mask = link_.state_writer.status_mask();
-  link_.state_writer.set_status_mask(dds::Status::PublicationMatched);
-  matched.attach(link_.state_writer);
-  // Sliced so that SIGINT/SIGTERM (which wakes only the main waitset) ends the wait too.
-  while (!shutdown_.requested() && !keep_all_reader_matched(link_.state_writer)) {
-    (void)link_.state_writer.publication_matched();  // resets the status, so the next match triggers again
-    matched.wait(std::chrono::milliseconds(200));
-  }
-  matched.detach(link_.state_writer);
-  link_.state_writer.set_status_mask(mask);
-  if (!shutdown_.requested()) spdlog::info("dive-plant: recorder matched");
+void PlantNode::wait_for_recorder(double timeout_s) {
+  (void)node::wait_for_recorder("dive-plant", link_.participant, {&link_.state_writer, &status_writer_}, timeout_s,
+                                [this] { return shutdown_.requested(); });
 }
 
 void PlantNode::run(std::uint64_t max_steps) {

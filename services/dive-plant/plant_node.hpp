@@ -71,10 +71,10 @@ class PlantNode {
             const node::WireParams& wire = {});
   // Runs until SIGINT/SIGTERM, or until every lane made max_steps steps (0 = no limit).
   void run(std::uint64_t max_steps);
-  // Returns once a state reader that keeps every sample (history keep_all: dive-record's) is matched, or
-  // on SIGINT/SIGTERM. Called before run(), so a recording holds every state from the first: the soak's
-  // accounting counts a state the recorder missed before its first one as lost.
-  void wait_for_recorder();
+  // Returns once dive-record's readers are matched on the state and status writers (node/recorder_wait.hpp),
+  // after `timeout_s` (logged), or on SIGINT/SIGTERM. Called before run(), so a recording holds every state
+  // from the first: the soak's accounting counts a state the recorder missed before its first one as lost.
+  void wait_for_recorder(double timeout_s);
   ~PlantNode();
   PlantNode(const PlantNode&) = delete;
   PlantNode& operator=(const PlantNode&) = delete;

@@ -13,6 +13,10 @@ int main(int argc, char** argv) {
   CLI::App app{"dive-watchdog: supervisor and backup controller for the dive-plane autopilot"};
   dive::node::CommonOptions common;
   dive::node::add_common_options(app, common);
+  bool wait_for_recorder = false;
+  app.add_flag("--wait-for-recorder", wait_for_recorder,
+               "Write nothing until dive-record is matched on every writer, or for services.yaml "
+               "recorder.match_timeout_s (a soak's recording then holds every sample a restarted watchdog writes)");
   CLI11_PARSE(app, argc, argv);
   dive::node::apply_logging(common);
   if (const int rc = dive::node::check_security(common, "watchdog", "dive-watchdog")) return rc;
@@ -22,6 +26,7 @@ int main(int argc, char** argv) {
     const auto wd = dive::config::load_watchdog_config(common.config_dir);
     dive::watchdog::WatchdogNode node(common, sim_cfg, svc, wd);
     if (const int rc = dive::node::enter_realtime(common, "watchdog", "dive-watchdog")) return rc;
+    if (wait_for_recorder) node.wait_for_recorder(svc.recorder.match_timeout_s);
     node.run();
   } catch (const dive::config::ConfigError& e) {
     spdlog::error("{}", e.what());

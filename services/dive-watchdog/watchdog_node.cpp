@@ -8,6 +8,7 @@
 
 #include "dds/strings.hpp"
 #include "model/units.hpp"
+#include "node/recorder_wait.hpp"
 #include "node/wire.hpp"
 
 namespace dive::watchdog {
@@ -107,6 +108,12 @@ WatchdogLane* WatchdogNode::lane_for(std::string_view vehicle_id) {
 template <std::size_t N>
 WatchdogLane* WatchdogNode::lane_for(const char (&vehicle_id)[N]) {
   return lane_for(key_view(vehicle_id, N));
+}
+
+void WatchdogNode::wait_for_recorder(double timeout_s) {
+  (void)node::wait_for_recorder("dive-watchdog", dds_.participant,
+                                {&standby_writer_, &override_writer_, &reference_writer_, &event_writer_}, timeout_s,
+                                [this] { return shutdown_.requested(); });
 }
 
 void WatchdogNode::run() {

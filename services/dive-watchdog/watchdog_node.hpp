@@ -40,6 +40,12 @@ class WatchdogNode {
  public:
   WatchdogNode(const node::CommonOptions& common, const sim::SimConfig& sim_cfg, const node::ServiceConfig& svc,
                const config::WatchdogConfig& wd);
+  // Returns once dive-record's readers are matched on every writer of this watchdog (node/recorder_wait.hpp),
+  // after `timeout_s` (logged), or on SIGINT/SIGTERM. Called before run(), whose first write is the initial
+  // mode: a restarted watchdog's writers are new DDS writers, and what each writes before the recorder
+  // matches it is missing from the soak's accounting. Meanwhile the watchdog answers nothing (in NOMINAL the
+  // autopilot drives; a sequenced lockstep plant waits for it at most this long).
+  void wait_for_recorder(double timeout_s);
   // Runs until SIGINT/SIGTERM.
   void run();
 

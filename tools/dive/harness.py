@@ -266,14 +266,17 @@ class Vehicle(Services):
         clock = ["--mode", "realtime", "--time-multiplier", str(multiplier)] if mode == "realtime" else ["--mode", mode]
         self.plant_args = [*clock, *plant_args]
         self.recorder_args = ["--out", recorder_dir] if recorder_dir else None
+        # With the recorder, first, every service writes nothing before the recorder's readers match its
+        # writers (node/recorder_wait.hpp): from the plant's first state, and from a restarted autopilot's or
+        # watchdog's first answer, the recording holds every sample each writer wrote.
+        wait = ["--wait-for-recorder"] if recorder_dir else []
+        self.service_args = {"dive-record": self.recorder_args or [], "dive-plant": [*self.plant_args, *wait],
+                             "dive-autopilot": wait, "dive-watchdog": wait}
         self.samples, self.latest, self.keep_samples = [], None, keep_samples  # samples: (wall_ns, state)
         self.cond = threading.Condition()
         try:
-            if recorder_dir:  # first, and the plant publishes its first state once the recorder is matched
-                self.start("dive-record", self.recorder_args)
-            self.start("dive-plant", [*self.plant_args, *(["--wait-for-recorder"] if recorder_dir else [])])
-            self.start("dive-autopilot")
-            self.start("dive-watchdog")
+            for name in ["dive-record"] * bool(recorder_dir) + ["dive-plant", "dive-autopilot", "dive-watchdog"]:
+                self.start(name, self.service_args[name])
             self.watch = subprocess.Popen([self.exe("divectl"), "watch", "--json", "--rate-hz", str(watch_rate_hz),
                                            *(["--autopilot"] if watch_autopilot else [])],
                                           env=self.env, stdout=subprocess.PIPE, text=True)
@@ -281,6 +284,11 @@ class Vehicle(Services):
             self.kill_all()
             raise
         threading.Thread(target=self._read_watch, daemon=True).start()
+
+    def start(self, name, args=None, **kwargs):
+        """As Services.start; without args a service gets this vehicle's arguments for it (a restart included:
+        a restarted service keeps its clock mode and waits for the recorder as the first one did)."""
+        return super().start(name, self.service_args.get(name, []) if args is None else args, **kwargs)
 
     def _read_watch(self):
         for line in self.watch.stdout:
