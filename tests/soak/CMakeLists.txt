@@ -22,8 +22,9 @@ if(TARGET dive-record AND DEBIAN_PYTHON3)
   set_tests_properties(soak_determinism_faults PROPERTIES TIMEOUT 900 LABELS soak
                        FIXTURES_REQUIRED keystore ENVIRONMENT "${DIVE_TEST_SECURITY_ENV}")
   # Sample accounting (docs/soak.md): a clean short lockstep dive has recorded = written for every writer of
-  # every reliable topic; the same dive with the recorder stopped for 3 s of wall time FAILS on lost samples.
-  foreach(case clean pause)
+  # every reliable topic; the same dive with the recorder stopped for 3 s of wall time FAILS on lost samples;
+  # with the autopilot and the watchdog killed and restarted, the restarted writers are recorded = written too.
+  foreach(case clean pause restart)
     add_test(NAME soak_accounting_${case}
              COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/accounting_test.py ${case} ${PROJECT_BINARY_DIR}/services
                      ${PROJECT_SOURCE_DIR}/config ${CMAKE_CURRENT_BINARY_DIR}/accounting)

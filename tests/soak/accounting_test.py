@@ -1,8 +1,10 @@
 """Sample accounting in lockstep soaks (tools/dive-soak, docs/soak.md "Sample accounting"):
   clean  a short dive: every writer of every reliable topic has recorded = written, the verdict PASSES;
   pause  the same dive with dive-record stopped (SIGSTOP) for 3 s of wall time: the writers go on past
-         their history, the recorder comes back to gaps and the verdict FAILS on lost samples.
-Usage: accounting_test.py {clean,pause} BIN_DIR CONFIG_DIR OUT_DIR"""
+         their history, the recorder comes back to gaps and the verdict FAILS on lost samples;
+  restart  the same dive with the autopilot and then the watchdog killed and restarted: as clean, the
+         restarted processes' writers included (they wait for the recorder before their first write).
+Usage: accounting_test.py {clean,pause,restart} BIN_DIR CONFIG_DIR OUT_DIR"""
 import glob
 import json
 import os
@@ -16,8 +18,13 @@ DURATION_S = 120
 
 def soak(case, bin_dir, config, out):
     profile = os.path.join(HERE, "profiles", f"record-{case}.yaml")
-    r = subprocess.run([sys.executable, SOAK, "run", profile, "--mode", "lockstep", "--duration-s", str(DURATION_S),
-                        "--out", out, "--no-plots", "--bin-dir", bin_dir, "--config", config],
+    # Restarts at plant hold points (--sequenced): in plain lockstep a fault lands at the runner's next
+    # progress sample, on a loaded machine tens of simulated seconds late, and a kill and its restart can
+    # fall on the same sample.
+    sequenced = ["--sequenced"] if case == "restart" else []
+    r = subprocess.run([sys.executable, SOAK, "run", profile, "--mode", "lockstep", *sequenced,
+                        "--duration-s", str(DURATION_S), "--out", out, "--no-plots", "--bin-dir", bin_dir,
+                        "--config", config],
                        capture_output=True, text=True, timeout=600)
     print(r.stdout[-4000:], r.stderr[-2000:])
     runs = sorted(glob.glob(os.path.join(out, f"record-{case}-lockstep-*", "summary.json")))
@@ -30,7 +37,7 @@ def main():
     case, bin_dir, config, out = sys.argv[1:5]
     rc, s = soak(case, bin_dir, config, os.path.join(out, case))
     acc = s["sample_accounting"]
-    if case == "clean":
+    if case in ("clean", "restart"):
         assert rc == 0 and s["verdict"] == "PASS", (rc, s["failures"])
         for topic, a in acc.items():
             if a["reliable"] and not a.get("exclusive"):
@@ -38,6 +45,9 @@ def main():
                     assert w["recorded"] == w["written"], (topic, w)
         states = acc["dive/vehicle_state"]
         assert states["written"] > DURATION_S and states["missing"] == 0, states
+        if case == "restart":  # the restarted processes' writers are in the accounting, and clean (above)
+            for topic in ("dive/autopilot_status", "dive/supervisor_event"):
+                assert len(acc[topic]["writers"]) >= 2, (topic, acc[topic])
     else:
         assert rc == 1 and s["verdict"] == "FAIL", (rc, s["failures"])
         lost = [f for f in s["failures"] if " missing" in f]
