@@ -223,3 +223,45 @@ TEST(DepthAutopilot, GapRestartsTheKalmanFilterAtTheMeasurement) {
   EXPECT_EQ(ap.update({at_depth(23.0), 100 * kStepS + 5.0, PlaneAngles{}}).tick.verdict, V::Gap);
   EXPECT_EQ(kalman_of(ap).state()(3), 23.0);
 }
+
+namespace {
+// Flies the autopilot on the nominal plant from `start` toward target_ft for duration_s, tracking the
+// applied planes for the first tracking_s (the backup's planes held at `held`); returns the deepest depth.
+double fly_deepest_ft(DepthAutopilot& ap, PlantState s, double target_ft, double duration_s, double tracking_s,
+                      PlaneAngles held) {
+  const dive::model::DivePlaneModel plant(dive::sim::SimConfig{}.plant);
+  ap.set_target(target_ft, 0.0);
+  PlaneAngles applied = held;
+  double deepest_ft = s.depth_ft;
+  for (int k = 0; k * kStepS < duration_s; ++k) {
+    const bool tracking = k * kStepS < tracking_s;
+    ap.track_applied(tracking);
+    const auto out = ap.update({s, k * kStepS, applied});
+    applied = tracking ? held : out.command;
+    for (int j = 0; j < 4; ++j) s = plant.step_rk4(s, applied, {}, kStepS / 4);
+    deepest_ft = std::max(deepest_ft, s.depth_ft);
+  }
+  return deepest_ft;
+}
+}  // namespace
+
+// An autopilot that starts against a vehicle descending at 0.25 m/s (0.82 ft/s), 2 m (6.6 ft) short of
+// its target, lands on it: its reference starts from the vehicle's depth rate and brakes. Without the
+// braking (h_r = h + 2 zeta h' / w, 16 ft ahead of the vehicle) it ran 15.5 ft past.
+TEST(DepthAutopilot, ARestartAgainstADescendingVehicleLandsOnTheTarget) {
+  auto ap = make_autopilot();
+  PlantState s = at_depth(95.6 - 6.6);
+  s.heave_ftps = 0.82;
+  const double deepest_ft = fly_deepest_ft(ap, s, 95.6, 400.0, 0.0, {});
+  EXPECT_LE(deepest_ft - 95.6, 0.33);  // 0.1 m
+}
+
+// The same after 5 s of tracking a backup holding level planes: the hand-back ramps to the landing
+// reference and the vehicle stops at the target (13.6 ft past without the ramp to it).
+TEST(DepthAutopilot, AHandBackMidDescentLandsOnTheTarget) {
+  auto ap = make_autopilot();
+  PlantState s = at_depth(95.6 - 9.8);
+  s.heave_ftps = 0.82;
+  const double deepest_ft = fly_deepest_ft(ap, s, 95.6, 400.0, 5.0, {});
+  EXPECT_LE(deepest_ft - 95.6, 0.33);
+}
