@@ -60,12 +60,12 @@ void DepthAutopilot::track_applied(bool tracking) {
   tracking_ = tracking;
 }
 
-void DepthAutopilot::restart_reference(const Vector4& x, double landing_weight) {
+bool DepthAutopilot::restart_reference(const Vector4& x, double landing_weight, Untouched untouched) {
   const double depth_ft = x(0), rate_ftps = x(2), target_ft = *target_ft_;
   const double preferred_ft = depth_ft + 2.0 * p_.law.zeta1 * rate_ftps / p_.law.omega1_radps;
   if (landing_weight <= 0.0) {
     generator_.reset(preferred_ft, rate_ftps);
-    return;
+    return false;
   }
   Vector6 start;
   start << 0.0, rate_ftps, 0.0, 0.0, depth_ft - target_ft, rate_ftps;
@@ -74,11 +74,12 @@ void DepthAutopilot::restart_reference(const Vector4& x, double landing_weight) 
   const double offset_ft = landing_.solve(start, kReferenceDepth, preferred_offset_ft);
   // The preferred value itself when it lands (no round trip through the offset: bit-identical).
   if (offset_ft == preferred_offset_ft) {
-    generator_.reset(preferred_ft, rate_ftps);
-    return;
+    if (untouched == Untouched::Never) generator_.reset(preferred_ft, rate_ftps);
+    return false;
   }
   const double weight = std::min(landing_weight, 1.0);
   generator_.reset(target_ft + preferred_offset_ft + weight * (offset_ft - preferred_offset_ft), rate_ftps);
+  return true;
 }
 
 DepthAutopilot::Output DepthAutopilot::update(const Sample& sample) {
@@ -105,9 +106,14 @@ DepthAutopilot::Output DepthAutopilot::update(const Sample& sample) {
       // The law agrees with the planes it is handed, and takes them over on a course to the target.
       restart_reference(x, 0.0);
     } else if (since_handback_s_) {
+      // Only a course that needs braking is ramped in; one that lands as it is flies on untouched (the
+      // generator is not slaved to the vehicle any longer than the hand-back needs).
       *since_handback_s_ += tick.dt_s;
-      restart_reference(x, *since_handback_s_ / p_.command.handback_landing_s);
-      if (*since_handback_s_ >= p_.command.handback_landing_s) since_handback_s_.reset();
+      if (!restart_reference(x, *since_handback_s_ / p_.command.handback_landing_s, Untouched::IfItLands)) {
+        since_handback_s_.reset();
+      } else if (*since_handback_s_ >= p_.command.handback_landing_s) {
+        since_handback_s_.reset();
+      }
     }
     reference_ft = generator_.reference();
     // The generator steps first: it needs nothing of the law, so its serial RK4 overlaps the law's in

@@ -83,7 +83,10 @@ class DepthAutopilot {
   // hand-back at once it is a 3 deg plane step mid-dive, hence the ramp.
   // landing_weight blends the two: 0 = agree with the planes, 1 = land (after a hand-back it ramps up
   // over command.handback_landing_s).
-  void restart_reference(const Vector4& x, double landing_weight);
+  // Returns whether the landing braked; Untouched::IfItLands leaves the generator as it is when the
+  // preferred course lands (the hand-back's ramp: the reference then flies on from its own state).
+  enum class Untouched { Never, IfItLands };
+  bool restart_reference(const Vector4& x, double landing_weight, Untouched untouched = Untouched::Never);
 
   DepthAutopilotParams p_;
   L1Autopilot law_;
