@@ -109,11 +109,9 @@ DepthAutopilot::Output DepthAutopilot::update(const Sample& sample) {
       // Only a course that needs braking is ramped in; one that lands as it is flies on untouched (the
       // generator is not slaved to the vehicle any longer than the hand-back needs).
       *since_handback_s_ += tick.dt_s;
-      if (!restart_reference(x, *since_handback_s_ / p_.command.handback_landing_s, Untouched::IfItLands)) {
-        since_handback_s_.reset();
-      } else if (*since_handback_s_ >= p_.command.handback_landing_s) {
-        since_handback_s_.reset();
-      }
+      const bool braked =
+          restart_reference(x, *since_handback_s_ / p_.command.handback_landing_s, Untouched::IfItLands);
+      if (!braked || *since_handback_s_ >= p_.command.handback_landing_s) since_handback_s_.reset();
     }
     reference_ft = generator_.reference();
     // The generator steps first: it needs nothing of the law, so its serial RK4 overlaps the law's in

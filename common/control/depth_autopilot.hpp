@@ -75,7 +75,7 @@ class DepthAutopilot {
   void initialise(const Vector4& x, const model::PlaneAngles& applied);
   // Restarts the generator where the vehicle is and moves: h_r = h + 2 zeta h' / omega asks the law's
   // reference model for no acceleration at the current motion, so the law agrees with the planes it is
-  // handed. With `land`, unless its response from there would run through the target; then h_r stands
+  // handed. With a landing weight, unless its response from there would run through the target; then h_r stands
   // back as far as it takes to land on it (landing_reference.hpp, on the generator followed by the
   // reference model). Landing is for a start or a restart against a moving vehicle, and after the
   // hand-back, not while the law tracks: a braking h_r makes it ask for other planes than the backup's

@@ -10,7 +10,7 @@ namespace dive::control {
 
 LandingReference::LandingReference(const Eigen::MatrixXd& a, const Eigen::RowVectorXd& depth_row, double horizon_s,
                                    int points)
-    : depth_row_(depth_row), response_(points, a.cols()), x_(a.cols()), fixed_(points) {
+    : depth_row_(depth_row), response_(points, a.cols()) {
   const Eigen::MatrixXd step = (a * (horizon_s / points)).exp();
   Eigen::RowVectorXd row = depth_row;
   for (int k = 0; k < points; ++k) {
@@ -33,23 +33,22 @@ LandingReference::LandingReference(const Eigen::MatrixXd& a, const Eigen::RowVec
                        static_cast<int>(kLandingHorizonTimeConstants) * kLandingPointsPerTimeConstant) {}
 
 double LandingReference::solve(const Eigen::VectorXd& x0, Eigen::Index free, double preferred) const {
-  x_ = x0;
-  x_(free) = 0.0;
   // The side the response starts on: the depth error of the initial state itself (t = 0).
   const double side_error = depth_row_.dot(x0);
-  fixed_.noalias() = response_ * x_;
   if (side_error == 0.0 || !std::isfinite(side_error)) return preferred;
   const double side = side_error > 0.0 ? 1.0 : -1.0;
-  // side * (fixed_k + p g_k) >= 0 for every k: a lower or an upper bound on p from each instant.
+  // side * (f_k + p g_k) >= 0 for every k, f_k the response with the free coordinate at 0: a lower or an
+  // upper bound on p from each instant.
   double lower = -std::numeric_limits<double>::infinity(), upper = std::numeric_limits<double>::infinity();
-  for (Eigen::Index k = 0; k < fixed_.size(); ++k) {
-    const double g = side * response_(k, free), f = side * fixed_(k);
+  for (Eigen::Index k = 0; k < response_.rows(); ++k) {
+    const double g = side * response_(k, free);
+    const double f = side * (response_.row(k).dot(x0) - response_(k, free) * x0(free));
     if (g > 0.0)
       lower = std::max(lower, -f / g);
     else if (g < 0.0)
       upper = std::min(upper, -f / g);
   }
-  if (lower > upper) return lower;  // no landing without crossing: the lower bounds are the early instants
+  if (lower > upper) return lower;  // no landing without crossing: brake as the early instants demand
   return std::clamp(preferred, lower, upper);
 }
 

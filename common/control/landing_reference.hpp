@@ -33,15 +33,12 @@ class LandingReference {
 
   // x0: the initial state (its free coordinate is ignored); returns the free coordinate's value.
   // When no value keeps the sign everywhere (the vehicle is at the target and moving, or too fast to
-  // stop before it), the one that brakes the least beyond the last bound it can meet is returned.
+  // stop before it), the bound of the early instants is returned (the braking they demand).
   [[nodiscard]] double solve(const Eigen::VectorXd& x0, Eigen::Index free, double preferred) const;
-  // The depth error the response starts from, c x0 (the side it must settle from).
-  [[nodiscard]] double initial_error(const Eigen::VectorXd& x0) const { return depth_row_.dot(x0); }
 
  private:
   Eigen::RowVectorXd depth_row_;
   Eigen::MatrixXd response_;  // row k: c exp(A t_k), the depth error at t_k per unit initial state
-  mutable Eigen::VectorXd x_, fixed_;
 };
 
 }  // namespace dive::control
