@@ -193,16 +193,16 @@ def worst_beyond_target(sim_s, depth_m, schedule):
     from the command on (schedule: (time, target)): the overshoot, restarts and hand-backs included,
     whenever it happens. A command the vehicle is already at moves it nowhere: its settled error bounds it."""
     targets = [t for t, _ in schedule]
-    direction, worst = [0.0] * len(schedule), 0.0
+    direction, worst = {}, 0.0  # command index -> +1 down, -1 up, 0 already there (from its first sample)
     for t, d in zip(sim_s, depth_m):
         i = bisect.bisect_right(targets, t) - 1
         if i < 0:
             continue
         target = schedule[i][1]
-        if direction[i] == 0.0 and t >= targets[i]:
+        if i not in direction:
             gap = target - d
-            direction[i] = math.copysign(1.0, gap) if abs(gap) > AT_TARGET_M else float("nan")
-        if direction[i] == direction[i]:  # not NaN: the command moves the vehicle
+            direction[i] = math.copysign(1.0, gap) if abs(gap) > AT_TARGET_M else 0.0
+        if direction[i]:
             worst = max(worst, direction[i] * (d - target))
     return worst
 
