@@ -31,12 +31,15 @@ detectors:
   clear_hold_s: 1.0             # a detector must stay clear this long before it counts as clear
 operating_limits:
   max_pitch_deg: 20.0
-  min_depth_m: -1.0             # 1 m above the surface: a surfacing manoeuvre (target 0 m) ends at -0.00 m
+  min_depth_m: -0.05            # the hull at the surface, 5 cm of tolerance: a surfacing (target 0 m) lands without
+                                # crossing it (calm matrix: surfacings end 0.026-0.032 m below the surface)
   max_depth_m: 300.0            # the one max depth: the autopilot's accepted range derives from it
   max_depth_rate_mps: 2.0       # calm max 0.27 m/s; services.yaml autopilot.max_depth_rate_mps (0.25) must stay below
   hold_s: 0.5
-  target_margin_m: 1.0          # the autopilot accepts targets this far inside [min_depth_m, max_depth_m]: the one
-                                # depth range (services.yaml has none of its own)
+  target_margin_m: 1.0          # the autopilot's deepest target lies this far above max_depth_m: at depth the sea's
+                                # tracking error (up to 0.25 m at 1x) must not reach the limit
+  surface_target_margin_m: 0.05 # its shallowest this far below min_depth_m, so 0 m (surfacing) is a target. Together
+                                # the one depth range [0, 299] m (services.yaml has none of its own)
 modes:
   backup_grace_s: 30.0          # limits still exceeded this long under the backup: SAFE
   recovery_s: 10.0              # autopilot healthy this long before NOMINAL again

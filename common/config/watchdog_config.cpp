@@ -39,6 +39,7 @@ WatchdogConfig load_watchdog_config(const std::string& dir) {
   l.number("max_depth_m", s.max_depth_m, 0.0, 10000.0, "m");
   l.number("max_depth_rate_mps", s.max_depth_rate_mps, 0.001, 100.0, "m/s");
   l.number("target_margin_m", s.target_margin_m, 0.0, 100.0, "m");
+  l.number("surface_target_margin_m", s.surface_target_margin_m, 0.0, 100.0, "m");
   l.number("hold_s", s.limit_hold_s, 0.0, 3600.0, "s");
   l.reject_unknown();
   auto m = root.child("modes");

@@ -34,14 +34,17 @@ const dds::QosProfile& profile(const dds::QosProfiles& qos, const std::string& n
 }  // namespace
 
 // Every target the autopilot accepts must be flyable without the watchdog calling it an operating-limit
-// violation: the accepted range lies inside the watchdog's depth limits by target_margin_m (room for the
-// overshoot of a manoeuvre to the edge), and the rate the autopilot may ask for is below the watchdog's.
+// violation: the accepted range lies inside the watchdog's depth limits, by target_margin_m at the deep end
+// (room for the sea's tracking error at the edge) and by surface_target_margin_m at the surface (a surfacing
+// lands on 0 m without crossing it), and the rate the autopilot may ask for is below the watchdog's.
 void check_inside_watchdog_limits(const AutopilotServiceParams& a, const supervision::SupervisorParams& w,
                                   const std::string& file) {
+  const std::string surface_margin = "watchdog.yaml operating_limits.surface_target_margin_m (" +
+                                     num(w.surface_target_margin_m) + " m)";
   const std::string margin = "watchdog.yaml operating_limits.target_margin_m (" + num(w.target_margin_m) + " m)";
-  if (a.min_depth_m - w.target_margin_m < w.min_depth_m)
+  if (a.min_depth_m - w.surface_target_margin_m < w.min_depth_m)
     fail(file, "autopilot.min_depth_m", num(a.min_depth_m) + " m is too shallow",
-         ">= watchdog.yaml operating_limits.min_depth_m (" + num(w.min_depth_m) + " m) plus " + margin);
+         ">= watchdog.yaml operating_limits.min_depth_m (" + num(w.min_depth_m) + " m) plus " + surface_margin);
   if (a.max_depth_m + w.target_margin_m > w.max_depth_m)
     fail(file, "autopilot.max_depth_m", num(a.max_depth_m) + " m is too deep",
          "<= watchdog.yaml operating_limits.max_depth_m (" + num(w.max_depth_m) + " m) minus " + margin);
@@ -191,7 +194,7 @@ ServiceConfig load_service_config(const std::string& dir) {
   p.reject_unknown();
   auto a = root.child("autopilot");
   const std::string one_depth = "the one depth range is watchdog.yaml operating_limits.[min,max]_depth_m; the autopilot "
-                                "accepts targets operating_limits.target_margin_m inside it";
+                                "accepts targets operating_limits.surface_target_margin_m and target_margin_m inside it";
   a.retired("min_depth_m", one_depth);
   a.retired("max_depth_m", one_depth);
   a.number("max_depth_rate_mps", c.autopilot.max_depth_rate_mps, 0.001, 100.0, "m/s");
@@ -223,12 +226,13 @@ ServiceConfig load_service_config(const std::string& dir) {
   const config::WatchdogConfig wd = config::load_watchdog_config(dir);
   const dds::QosProfiles qos = dds::load_qos_profiles(dir + "/qos.yaml");
   const auto& limits = wd.supervisor;
-  c.autopilot.min_depth_m = limits.min_depth_m + limits.target_margin_m;
+  c.autopilot.min_depth_m = limits.min_depth_m + limits.surface_target_margin_m;
   c.autopilot.max_depth_m = limits.max_depth_m - limits.target_margin_m;
   if (!(c.autopilot.min_depth_m < c.autopilot.max_depth_m))
     fail(dir + "/watchdog.yaml", "operating_limits.target_margin_m",
          num(limits.target_margin_m) + " m leaves the autopilot no depth range inside the operating limits",
-         "< half of max_depth_m - min_depth_m (" + num((limits.max_depth_m - limits.min_depth_m) / 2.0) + " m)");
+         "< max_depth_m - min_depth_m - surface_target_margin_m (" +
+             num(limits.max_depth_m - limits.min_depth_m - limits.surface_target_margin_m) + " m)");
   check_inside_watchdog_limits(c.autopilot, limits, file);
   check_safe_planes(c.plant, sim.plant.plane_limit_deg, dir);
   check_plant_step(c.plant, sim.disturbance, dir);

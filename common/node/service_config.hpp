@@ -29,7 +29,7 @@ struct PlantServiceParams {
 struct AutopilotServiceParams {
   // Operating range for references. Not keys of services.yaml: the one max (and min) depth is the
   // watchdog's operating limit (watchdog.yaml operating_limits.[min,max]_depth_m), and the autopilot
-  // accepts targets target_margin_m inside it (load_service_config derives these two).
+  // accepts targets surface_target_margin_m / target_margin_m inside it (load_service_config derives these two).
   double min_depth_m = 0.0;
   double max_depth_m = 299.0;
   // Reference rate limit for requests that carry max_depth_rate_mps = 0 (operator commands), and the

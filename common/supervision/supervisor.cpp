@@ -25,6 +25,7 @@ std::string SupervisorParams::validate() const {
   positive(progress_window_s, "progress_window_s");
   if (err.tellp() == 0 && !(min_depth_m < max_depth_m)) err << "min_depth_m must be below max_depth_m";
   if (err.tellp() == 0 && !(target_margin_m >= 0.0)) err << "target_margin_m must be >= 0";
+  if (err.tellp() == 0 && !(surface_target_margin_m >= 0.0)) err << "surface_target_margin_m must be >= 0";
   if (err.tellp() == 0 && !(bumpless_filter_s >= 0.0)) err << "bumpless_filter_s must be >= 0";
   if (err.tellp() == 0 && max_auto_recoveries < 0) err << "max_auto_recoveries must be >= 0";
   return err.str();

@@ -29,8 +29,9 @@ struct SupervisorParams {
   double progress_floor_m = 2.0;
   double progress_window_s = 10.0;
   double max_pitch_rad = model::rad_from_deg(20.0);  // operating limits
-  double min_depth_m = -1.0, max_depth_m = 300.0;  // a surface target (0 m) must be flyable
-  double target_margin_m = 1.0;         // the autopilot's accepted targets lie this far inside the depth limits
+  double min_depth_m = -0.05, max_depth_m = 300.0;  // the hull at the surface, with a few centimetres of tolerance
+  double target_margin_m = 1.0;         // the autopilot's deepest accepted target lies this far above max_depth_m
+  double surface_target_margin_m = 0.05;  // and its shallowest this far below min_depth_m (0 m: a surfacing)
   double max_depth_rate_mps = 2.0;
   double limit_hold_s = 0.5;
   double backup_grace_s = 30.0;         // in BACKUP with limits still exceeded this long: SAFE

@@ -53,7 +53,7 @@ void expect_names(const std::string& msg, const std::string& dir, const std::str
 
 TEST(ConfigAcrossFiles, ShippedConfigPassesEveryCheck) {
   const auto svc = dive::node::load_service_config(DIVE_CONFIG_DIR);
-  // The one depth range: watchdog.yaml [-1, 300] m shrunk by its 1 m target margin.
+  // The one depth range: watchdog.yaml [-0.05, 300] m shrunk by its 0.05 m surface and 1 m deep target margins.
   EXPECT_DOUBLE_EQ(svc.autopilot.min_depth_m, 0.0);
   EXPECT_DOUBLE_EQ(svc.autopilot.max_depth_m, 299.0);
 }
@@ -210,9 +210,9 @@ TEST(ConfigAcrossFiles, AnAutopilotDepthKeyInServicesYamlIsRefused) {
 }
 
 TEST(ConfigAcrossFiles, AMarginThatLeavesNoRangeIsRefused) {
-  // [-1, 1] m shrunk by the 1 m margin on each side is the single depth 0 m: no range to fly in.
+  // [-0.05, 1] m shrunk by the 0.05 m surface margin and the 1 m deep one is the single depth 0 m: no range.
   const auto dir = config_with("no_range", "watchdog.yaml", "max_depth_m: 300.0", "max_depth_m: 1.0");
-  expect_names(load_error(dir), dir, "watchdog.yaml", "operating_limits.target_margin_m", "< half of");
+  expect_names(load_error(dir), dir, "watchdog.yaml", "operating_limits.target_margin_m", "< max_depth_m - min_depth_m");
 }
 
 }  // namespace
