@@ -31,6 +31,9 @@ command_generator:            # eq (33): (s^2 + 2 zeta1 w1 s + w1^2)(s^2 + 2 zet
   zeta2: 1.0
   handback_landing_s: 2.0     # after a hand-back, the reference moves to a course that lands on the target
                               # over this long (a few degrees of braking plane, far below 2 deg per step)
+  landing_tolerance_m: 0.03   # a restarted or handed-back course may run this far past the target unbraked:
+                              # braking one that crosses by centimetres stopped the vehicle short, creeping
+                              # in (1.23 m short at 0.066 m/s: within 0.6 m after 33 s at 0, 14 s at 3 cm)
 
 estimator:                    # what the law sees of the vehicle (issue 13; docs/soak.md, "Sensor noise")
   kind: none                  # none: the measurement itself (the paper assumes perfect measurements);

@@ -53,6 +53,16 @@
            shorter leases (config/qos.yaml), and a restarted process is a new participant. -->
       <LeaseDuration>10 s</LeaseDuration>
     </Discovery>
+    <Internal>
+      <!-- How soon a writer with unacknowledged samples asks its readers to acknowledge (scheduled heartbeats;
+           piggybacked ones at most every min). 5 ms, Cyclone's default is 100 ms: a lockstep plant waits for
+           its readers' acknowledgements every services.yaml plant.lockstep_ack_period_steps states, and with
+           the default each wait lasted until the next heartbeat, 130-180 ms (a 1800 s faults soak took 47 s of
+           wall time, every wait timing out at 0.1 s); with 5 ms the waits take 5-10 ms (600 s calm in 3.5 s).
+           Only writers with unacknowledged data send them: at 50 Hz realtime a sample is acknowledged within
+           milliseconds. -->
+      <HeartbeatInterval min="1 ms" minsched="2 ms" max="8 s">5 ms</HeartbeatInterval>
+    </Internal>
     <Tracing>
       <Verbosity>${CYCLONEDDS_VERBOSITY:-warning}</Verbosity>
       <OutputFile>stderr</OutputFile>

@@ -8,6 +8,10 @@ plant:
   safe_bow_deg: 0.0           # within plant.yaml plant.plane_limit_deg (checked)
   safe_stern_deg: 0.0
   lockstep_resend_s: 0.2
+  lockstep_ack_period_steps: 256  # lockstep: every this many states, wait until every reliable reader (the recorder,
+  lockstep_ack_timeout_s: 0.1     # divectl) has them, at most this long: without it a 0.1 s recorder stall at a
+                                  # 148x speed-up outran the 1024-state writer history (qos.yaml state) and lost
+                                  # states. Below qos.yaml writer_depth and half the watchdog's status deadline (checked)
   initial_depth_m: 0.0
   status_period_s: 1.0        # PlantStatus (counters, command source) every this many wall s, and at once
                               # on every command-source change

@@ -98,6 +98,7 @@ void read_command_generator(ParamReader r, control::CommandGeneratorParams& c) {
   r.number("omega2_radps", c.omega2_radps, 1e-4, 100.0, "rad/s");
   r.number("zeta2", c.zeta2, 1e-3, 100.0, "1");
   r.number("handback_landing_s", c.handback_landing_s, 0.01, 600.0, "s");
+  number_in_model_units(r, "landing_tolerance_m", c.landing_tolerance_ft, 0.0, 10.0, "m", model::ft_from_m);
   r.reject_unknown();
 }
 

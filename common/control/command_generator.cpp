@@ -13,6 +13,8 @@ std::string CommandGeneratorParams::validate() const {
       err << name << " must be a finite number > 0";
       break;
     }
+  if (err.tellp() == 0 && !(std::isfinite(landing_tolerance_ft) && landing_tolerance_ft >= 0.0))
+    err << "landing_tolerance_ft must be a finite number >= 0";
   return err.str();
 }
 

@@ -9,6 +9,8 @@
 #include <Eigen/Dense>
 #include <string>
 
+#include "model/units.hpp"
+
 namespace dive::control {
 
 struct CommandGeneratorParams {
@@ -18,6 +20,11 @@ struct CommandGeneratorParams {
   // on the target (DepthAutopilot::restart_reference) over this long: a braking change of a few degrees
   // of plane then arrives in steps far below the hand-back gate's bumpless bound.
   double handback_landing_s = 2.0;
+  // A restarted or handed-back course may run this far past the target before it is braked (ft): braking
+  // a course that crosses by centimetres stops the vehicle short and leaves it creeping in at the
+  // generator's pace (handed back 1.23 m short closing at 0.066 m/s: within 0.6 m after 33 s with none,
+  // 14 s with 3 cm). 3 cm keeps a surfacing 2 cm inside watchdog.yaml operating_limits.min_depth_m.
+  double landing_tolerance_ft = model::ft_from_m(0.03);
   [[nodiscard]] std::string validate() const;
 };
 

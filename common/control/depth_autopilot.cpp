@@ -71,7 +71,7 @@ bool DepthAutopilot::restart_reference(const Vector4& x, double landing_weight, 
   start << 0.0, rate_ftps, 0.0, 0.0, depth_ft - target_ft, rate_ftps;
   constexpr Eigen::Index kReferenceDepth = 0;
   const double preferred_offset_ft = preferred_ft - target_ft;
-  const double offset_ft = landing_.solve(start, kReferenceDepth, preferred_offset_ft);
+  const double offset_ft = landing_.solve(start, kReferenceDepth, preferred_offset_ft, p_.command.landing_tolerance_ft);
   // The preferred value itself when it lands (no round trip through the offset: bit-identical).
   if (offset_ft == preferred_offset_ft) {
     if (untouched == Untouched::Never) generator_.reset(preferred_ft, rate_ftps);

@@ -32,17 +32,18 @@ LandingReference::LandingReference(const Eigen::MatrixXd& a, const Eigen::RowVec
     : LandingReference(a, depth_row, kLandingHorizonTimeConstants * slowest_time_constant_s(a),
                        static_cast<int>(kLandingHorizonTimeConstants) * kLandingPointsPerTimeConstant) {}
 
-double LandingReference::solve(const Eigen::VectorXd& x0, Eigen::Index free, double preferred) const {
+double LandingReference::solve(const Eigen::VectorXd& x0, Eigen::Index free, double preferred,
+                               double tolerance) const {
   // The side the response starts on: the depth error of the initial state itself (t = 0).
   const double side_error = depth_row_.dot(x0);
   if (side_error == 0.0 || !std::isfinite(side_error)) return preferred;
   const double side = side_error > 0.0 ? 1.0 : -1.0;
-  // side * (f_k + p g_k) >= 0 for every k, f_k the response with the free coordinate at 0: a lower or an
-  // upper bound on p from each instant.
+  // side * (f_k + p g_k) >= -tolerance for every k, f_k the response with the free coordinate at 0: a
+  // lower or an upper bound on p from each instant.
   double lower = -std::numeric_limits<double>::infinity(), upper = std::numeric_limits<double>::infinity();
   for (Eigen::Index k = 0; k < response_.rows(); ++k) {
     const double g = side * response_(k, free);
-    const double f = side * (response_.row(k).dot(x0) - response_(k, free) * x0(free));
+    const double f = side * (response_.row(k).dot(x0) - response_(k, free) * x0(free)) + tolerance;
     if (g > 0.0)
       lower = std::max(lower, -f / g);
     else if (g < 0.0)

@@ -32,9 +32,12 @@ class LandingReference {
   LandingReference(const Eigen::MatrixXd& a, const Eigen::RowVectorXd& depth_row);
 
   // x0: the initial state (its free coordinate is ignored); returns the free coordinate's value.
+  // `tolerance` (>= 0, the depth error's units): the response may run past the target by this much, so
+  // a course that would cross it by less is left as preferred instead of braked to a stop short of it.
   // When no value keeps the sign everywhere (the vehicle is at the target and moving, or too fast to
   // stop before it), the bound of the early instants is returned (the braking they demand).
-  [[nodiscard]] double solve(const Eigen::VectorXd& x0, Eigen::Index free, double preferred) const;
+  [[nodiscard]] double solve(const Eigen::VectorXd& x0, Eigen::Index free, double preferred,
+                             double tolerance = 0.0) const;
 
  private:
   Eigen::RowVectorXd depth_row_;

@@ -108,6 +108,22 @@ void check_watchdog_deadlines(const supervision::SupervisorParams& w, const dds:
   }
 }
 
+// The lockstep back-pressure bounds what a reader may lag only if its period fits in the state writer's
+// history, and it must never hold the autopilot's next state back so long that the watchdog calls the
+// autopilot late (its status deadline is wall time).
+void check_lockstep_pacing(const PlantServiceParams& plant, const supervision::SupervisorParams& w,
+                           const dds::QosProfiles& qos, const std::string& dir) {
+  const int history = profile(qos, "state", dir + "/qos.yaml").writer_history_depth;
+  if (plant.lockstep_ack_period_steps >= history)
+    fail(dir + "/services.yaml", "plant.lockstep_ack_period_steps",
+         std::to_string(plant.lockstep_ack_period_steps) + " steps do not fit in the state writer's history",
+         "< qos.yaml profiles.state.writer_depth (" + std::to_string(history) + ")");
+  if (!(plant.lockstep_ack_timeout_s < w.status_deadline_s / 2.0))
+    fail(dir + "/services.yaml", "plant.lockstep_ack_timeout_s",
+         num(plant.lockstep_ack_timeout_s) + " s could hold a state back past the autopilot's status deadline",
+         "< half of watchdog.yaml detectors.status_deadline_s (" + num(w.status_deadline_s / 2.0) + " s)");
+}
+
 void check_safe_planes(const PlantServiceParams& plant, double plane_limit_deg, const std::string& dir) {
   for (const auto& [key, angle_deg] : {std::pair{"plant.safe_bow_deg", plant.safe_bow_deg},
                                        {"plant.safe_stern_deg", plant.safe_stern_deg}})
@@ -189,6 +205,10 @@ ServiceConfig load_service_config(const std::string& dir) {
   p.number("safe_bow_deg", c.plant.safe_bow_deg, -90.0, 90.0, "deg");
   p.number("safe_stern_deg", c.plant.safe_stern_deg, -90.0, 90.0, "deg");
   p.number("lockstep_resend_s", c.plant.lockstep_resend_s, 0.001, 10.0, "s");
+  std::int64_t ack_period = c.plant.lockstep_ack_period_steps;
+  p.integer("lockstep_ack_period_steps", ack_period, 1, 100000);
+  c.plant.lockstep_ack_period_steps = static_cast<int>(ack_period);
+  p.number("lockstep_ack_timeout_s", c.plant.lockstep_ack_timeout_s, 0.001, 10.0, "s");
   p.number("initial_depth_m", c.plant.initial_depth_m, 0.0, 1000.0, "m");
   p.number("status_period_s", c.plant.status_period_s, 0.01, 3600.0, "s");
   p.reject_unknown();
@@ -237,6 +257,7 @@ ServiceConfig load_service_config(const std::string& dir) {
   check_safe_planes(c.plant, sim.plant.plane_limit_deg, dir);
   check_plant_step(c.plant, sim.disturbance, dir);
   check_watchdog_deadlines(limits, qos, dir);
+  check_lockstep_pacing(c.plant, limits, qos, dir);
   check_command_strengths(qos, dir);
   return c;
 }

@@ -22,6 +22,11 @@ struct PlantServiceParams {
   double command_timeout_s = 0.5;    // no valid command for this long -> planes to the safe angles
   double safe_bow_deg = 0.0, safe_stern_deg = 0.0;
   double lockstep_resend_s = 0.2;    // lockstep: republish the state if no command arrived (late joiners)
+  // Lockstep back-pressure: every this many states the plant waits (at most lockstep_ack_timeout_s of wall
+  // time) until every reliable reader acknowledged them, so a reader that lags by less than the state
+  // writer's history loses nothing at any speed-up.
+  int lockstep_ack_period_steps = 256;
+  double lockstep_ack_timeout_s = 0.1;
   double initial_depth_m = 0.0;
   double status_period_s = 1.0;      // PlantStatus every this many wall s (and at once on a source change)
 };

@@ -59,6 +59,7 @@ PlantNode::PlantNode(const node::CommonOptions& common, const sim::SimConfig& si
       command_ready_(link_.command_reader),
       shutdown_(waitset_),
       lockstep_done_(link_.participant),
+      ack_due_guard_(link_.participant),
       gate_(link_.command_reader.handle(), node::command_writer_strengths(qos_)),
       stamp_limits_(node::stamp_limits(wire.max_clock_skew_s)),
       holds_(hold_at_s, 1.0 / svc.rate_hz) {
@@ -182,10 +183,40 @@ bool PlantNode::all_done(std::uint64_t max_steps) const {
 // Lockstep: steps the lane once, and on until a state is published (a sample the sensor model dropped
 // awaits no answer), unless it reached max_steps.
 void PlantNode::advance_lockstep(PlantLane& lane, std::uint64_t max_steps) {
+  if (ack_due_) return;  // the main thread waits for the readers first (pace_lockstep)
   do {
     if (lane_done(lane, max_steps)) return;
     lane.step();
   } while (!publish(lane));
+  if (++states_since_ack_ >= static_cast<std::uint64_t>(svc_.lockstep_ack_period_steps)) {
+    ack_due_ = true;
+    ack_due_guard_.set(true);
+  }
+}
+
+// On the main thread, without lanes_mutex_ (the listener keeps taking commands meanwhile). A reader that
+// does not acknowledge in time (stopped, dead and not yet unmatched) is waited for no longer: it may then
+// lose states, which its own sequence numbers show.
+void PlantNode::pace_lockstep() {
+  {
+    const std::lock_guard lock(lanes_mutex_);
+    if (!ack_due_) return;
+  }
+  bool acked = false;
+  try {
+    acked = link_.state_writer.wait_for_acks(std::chrono::duration_cast<dds::Duration>(
+        std::chrono::duration<double>(svc_.lockstep_ack_timeout_s)));
+  } catch (const std::exception& e) {  // counted as a timeout: the loop goes on
+    spdlog::error("dive-plant: waiting for the state readers' acknowledgements: {}", e.what());
+  }
+  const std::lock_guard lock(lanes_mutex_);
+  ++ack_waits_;
+  if (!acked && ack_timeouts_++ % 100 == 0)
+    spdlog::warn("dive-plant: a state reader did not acknowledge within {} s ({} of {} waits): it may lose states",
+                 svc_.lockstep_ack_timeout_s, ack_timeouts_, ack_waits_);
+  ack_due_ = false;
+  states_since_ack_ = 0;
+  ack_due_guard_.set(false);
 }
 
 void PlantNode::run_realtime(std::uint64_t max_steps) {
@@ -288,8 +319,10 @@ void PlantNode::run_lockstep(std::uint64_t max_steps) {
   }
   waitset_.detach(command_ready_);
   waitset_.attach(lockstep_done_);
+  waitset_.attach(ack_due_guard_);
   set_command_listener(true);
   while (!shutdown_.requested()) {
+    pace_lockstep();
     Clock::time_point wake;
     {
       const std::lock_guard lock(lanes_mutex_);
@@ -350,6 +383,9 @@ void PlantNode::run(std::uint64_t max_steps) {
   for (auto& lane : lanes_) publish_status(lane);
   status_writer_.wait_for_acks(std::chrono::milliseconds(500));
   for (const auto& lane : lanes_) lane.log_summary(overruns_, gate_.refused_writers());
+  if (lockstep_)
+    spdlog::info("dive-plant: lockstep back-pressure: {} waits for the state readers, {} timed out", ack_waits_,
+                 ack_timeouts_);
 }
 
 }  // namespace dive::plant

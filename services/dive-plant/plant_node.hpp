@@ -25,6 +25,11 @@
 //   main thread keeps the rest (resends for late joiners, hold releases, statuses, the commands a
 //   listener cannot see: those already queued when it was set), every lane touch under lanes_mutex_, and
 //   waits on the shutdown guard and a guard the listener sets when every lane reached --max-steps.
+// - Lockstep back-pressure: every plant.lockstep_ack_period_steps states the lanes stop advancing and the
+//   main thread waits (at most lockstep_ack_timeout_s) until every reliable reader acknowledged the
+//   states. Lockstep has no clock to hold it back, so without this a reader stalled for a fixed wall time
+//   (the recorder) falls behind by more states the faster the machine, and past the writer's history it
+//   loses them. Not in the listener: the acknowledgements arrive on Cyclone's threads.
 // - PlantStatus (counters, who commands the planes and since when) goes out per lane every
 //   status_period_s of wall time and at once on every command-source change. The loop never dies of a
 //   DDS error: a failed write is counted, reported in PlantStatus and a rate-limited log line, and the
@@ -95,6 +100,7 @@ class PlantNode {
   void send(PlantLane& lane, const dive_VehicleState& state);
   bool publish(PlantLane& lane);
   void advance_lockstep(PlantLane& lane, std::uint64_t max_steps);
+  void pace_lockstep();
   void publish_status(PlantLane& lane);
   void statuses_due();
   void take_commands();
@@ -127,6 +133,12 @@ class PlantNode {
   dds::ReadCondition command_ready_;
   dds::ShutdownSignal shutdown_;
   dds::GuardCondition lockstep_done_;  // set by the listener when every lane reached max_steps_
+  // Back-pressure (see the header comment), under lanes_mutex_: states written since the last wait, and
+  // whether a wait is due (the lanes do not advance until it is done); the guard wakes the main thread.
+  std::uint64_t states_since_ack_ = 0;
+  bool ack_due_ = false;
+  dds::GuardCondition ack_due_guard_;
+  std::uint64_t ack_waits_ = 0, ack_timeouts_ = 0;
   // Defence in depth behind the permissions: only writers offering one of the configured command
   // strengths drive the planes; the strength is read from the matched publication's QoS, never from
   // the sample (source_id is the sender's claim).

@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "commands.hpp"
+#include "config/config_loader.hpp"
 #include "dds/qos_config.hpp"
 #include "dds/shutdown.hpp"
 #include "dds/strings.hpp"
@@ -17,6 +18,7 @@
 #include "model/units.hpp"
 #include "node/service_config.hpp"
 #include "node/wire.hpp"
+#include "node/writer_progress.hpp"
 #include "session.hpp"
 #include "sim/metrics.hpp"
 
@@ -58,11 +60,30 @@ int depth_command(const node::CommonOptions& o, const DepthArgs& a) {
               << cfg.cli.discovery_timeout_s << " s\n";
     return kNoAutopilot;
   }
+  // Every state is checked as the services check it (docs/wire-validation.md): fields, stamp, and seq and
+  // step moving forward per writer. A refused state is a hole in the record like a lost one: the
+  // measurement ends with kIncomplete and says why.
+  const node::WireLimits wire_limits{config::load_sim_config(o.config_dir).plant.plane_limit_deg / kDegPerRad};
+  const auto stamp_limits = node::stamp_limits(cfg.wire.max_clock_skew_s);
+  node::WriterProgress state_progress;
+  std::uint64_t states_refused = 0;
+  std::string first_refusal;  // "step N: why" of the first refused state
+  const auto accepted = [&](const dds::Sample<dive_VehicleState>& sample) {
+    std::string why = node::invalid_reason(sample.data, wire_limits);
+    if (why.empty()) why = node::stamp_reason(sample.data, dds::wall_clock_ns(), stamp_limits);
+    if (why.empty())
+      why = state_progress.check(sample.info.publication_handle, sample.info.instance_handle, sample.data.seq,
+                                 sample.data.step);
+    if (why.empty()) return true;
+    if (states_refused++ == 0) first_refusal = "step " + std::to_string(sample.data.step) + ": " + why;
+    return false;
+  };
   std::deque<dive_VehicleState> since_request;  // this vehicle's states from the first one read, oldest first
   const auto keep_states = [&] {
-    for (auto batch = state_reader.take(256); !batch.empty(); batch = state_reader.take(256))
-      for (const auto& st : batch) {
-        if (node::sanitized(st.vehicle_id) != o.vehicle_id) continue;
+    for (auto batch = state_reader.take_samples(256); !batch.empty(); batch = state_reader.take_samples(256))
+      for (const auto& sample : batch) {
+        const auto& st = sample.data;
+        if (!sample.info.valid_data || node::sanitized(st.vehicle_id) != o.vehicle_id || !accepted(sample)) continue;
         since_request.push_back(st);
         // Bounded as the reader: a state dropped here before the acknowledgement is read shows as a late
         // start below (the first state kept is after the acknowledged step), so it is counted, not hidden.
@@ -169,7 +190,7 @@ int depth_command(const node::CommonOptions& o, const DepthArgs& a) {
     if (a.json)
       std::cout << nlohmann::json{{"settled", false}, {"complete", false}, {"target_depth_m", target_m},
                                   {"states_missed", missed}, {"first_missed_step", first_missed_step},
-                                  {"ack_statuses_missed", ack_statuses_missed}}.dump()
+                                  {"states_refused", states_refused}, {"ack_statuses_missed", ack_statuses_missed}}.dump()
                 << '\n';
     if (ack_statuses_missed > 0)
       std::cerr << "divectl: " << ack_statuses_missed << " autopilot statuses before the acknowledgement were not "
@@ -177,6 +198,8 @@ int depth_command(const node::CommonOptions& o, const DepthArgs& a) {
     if (missed > 0)
       std::cerr << "divectl: " << missed << " states from step " << first_missed_step << " on were not received "
                 << "(the reader fell behind the plant)\n";
+    if (states_refused > 0)
+      std::cerr << "divectl: " << states_refused << " states were refused (first at " << first_refusal << ")\n";
     std::cerr << "divectl: measurement incomplete: no settling time or peaks (the vehicle still flies to "
               << target_m << " m)\n";
     return kIncomplete;
@@ -184,13 +207,13 @@ int depth_command(const node::CommonOptions& o, const DepthArgs& a) {
   if (ack_statuses_missed > 0) return incomplete();
   for (const auto& st : since_request) add_state(st);
   since_request.clear();
-  if (missed > 0) return incomplete();
+  if (missed > 0 || states_refused > 0) return incomplete();
   while (Clock::now() < deadline && !shutdown.requested()) {
     ws.wait(std::chrono::milliseconds(200));
     keep_states();
     for (const auto& st : since_request) add_state(st);
     since_request.clear();
-    if (missed > 0) return incomplete();
+    if (missed > 0 || states_refused > 0) return incomplete();
     const double t = t0 ? now_sim - *t0 : 0.0;
     if (t0 && t - last_outside >= cfg.cli.settle_hold_s) {
       const auto m = metrics.finish(t, cfg.cli.settle_hold_s);

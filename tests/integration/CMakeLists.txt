@@ -16,12 +16,16 @@ if(TARGET dive-plant AND TARGET dive-autopilot AND TARGET divectl)
     set_tests_properties(integration_${case} PROPERTIES TIMEOUT 300 LABELS integration RUN_SERIAL TRUE
                       FIXTURES_REQUIRED keystore ENVIRONMENT "${DIVE_TEST_SECURITY_ENV}")
   endforeach()
-  # divectl depth --wait losing a state (stopped past the plant's writer history) is exit 4, not a bound.
-  add_test(NAME integration_divectl_lost_state_is_an_error
-           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/divectl_measurement_test.py lost_state_is_an_error
-                   --bin-dir ${PROJECT_BINARY_DIR}/services --config ${PROJECT_SOURCE_DIR}/config)
-  set_tests_properties(integration_divectl_lost_state_is_an_error PROPERTIES TIMEOUT 300 LABELS integration
-                       RUN_SERIAL TRUE FIXTURES_REQUIRED keystore ENVIRONMENT "${DIVE_TEST_SECURITY_ENV}")
+  # divectl depth --wait losing a state (stopped past the plant's writer history), or taking one it must
+  # refuse (stamped in the future), is exit 4, not a bound.
+  foreach(case lost_state_is_an_error refused_state_is_an_error)
+    add_test(NAME integration_divectl_${case}
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/divectl_measurement_test.py ${case}
+                     --bin-dir ${PROJECT_BINARY_DIR}/services --config ${PROJECT_SOURCE_DIR}/config
+                     --raw-publisher $<TARGET_FILE:raw_publisher>)
+    set_tests_properties(integration_divectl_${case} PROPERTIES TIMEOUT 300 LABELS integration
+                         RUN_SERIAL TRUE FIXTURES_REQUIRED keystore ENVIRONMENT "${DIVE_TEST_SECURITY_ENV}")
+  endforeach()
   # Timing-based (4 ms wall periods at x5; its Table 3 tolerances assume periods that rarely overrun), so the
   # asan preset skips it like the failover label: under ASan's slowdown its pacing is what is tested, not
   # memory (it failed the stop-16 CI's asan pass and passed on a rerun here: timing, not a bug found);

@@ -7,6 +7,10 @@
       plant's state writer history (qos.yaml state.writer_depth) past the step seen when it stopped; the
       writer can then no longer repair what divectl missed. Continued, divectl exits 4 naming the lost states
       and the incomplete measurement, and prints no settling time.
+  refused_state_is_an_error  the same, with the autopilot stopped after the acknowledgement (the lockstep
+      plant then holds its step, so nothing can settle); a writer with the plant's credentials writes one
+      state of the vehicle stamped an hour ahead. divectl refuses it as the services do
+      (docs/wire-validation.md) and exits 4 naming it; continued, the autopilot flies on.
 
 The clean run (0 states and statuses lost, Table 3 two-sided against the paper) is closed_loop_dds_test.py
 lockstep_table3. Nothing sleeps: the stop lasts until a `divectl watch --once` shows the plant far enough on.
@@ -61,8 +65,37 @@ def lost_state_is_an_error(args):
         s.close()
 
 
-CASES = [lost_state_is_an_error]
+def refused_state_is_an_error(args):
+    s = cl.System(args, ["--mode", "lockstep"])
+    autopilot = s.procs["dive-autopilot"]
+    try:
+        p = subprocess.Popen([s.exe("divectl"), "depth", "10", "--unit", "ft", "--wait", "--timeout-s", "120"],
+                             env=s.env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        try:
+            first = p.stdout.readline()
+            assert first.startswith("requested depth"), (first, p.poll())
+            autopilot.send_signal(signal.SIGSTOP)
+            # Its own reader, divectl's and the stopped autopilot's (still matched: its lease outlives this).
+            r = s.raw("--enclave", "plant", "state", "--ahead-s", "3600", "--readers", "3")
+            assert r.returncode == 0, r
+            out = first + p.stdout.read()
+            p.wait(timeout=60)
+        finally:
+            autopilot.send_signal(signal.SIGCONT)
+            if p.poll() is None:
+                p.kill()
+                p.wait()
+        print(f"divectl -> rc {p.returncode}\n{out}")
+        assert p.returncode == EXIT_INCOMPLETE, (p.returncode, out)
+        assert "states were refused (first at step" in out and "ahead of the receiver's clock" in out, out
+        assert "measurement incomplete" in out and "settled at" not in out, out
+    finally:
+        s.close()
+
+
+CASES = [lost_state_is_an_error, refused_state_is_an_error]
 
 if __name__ == "__main__":
     p = argument_parser(CASES)
+    p.add_argument("--raw-publisher", help="tests/integration raw_publisher executable (refused_state_is_an_error)")
     sys.exit(run_case(p.parse_args(), CASES))

@@ -4,6 +4,7 @@
 //   raw_publisher [--domain D --vehicle V --config DIR] reference nan|inf|-5|1000|10 [--stale-s 3600 |
 //                 --ahead-s 3600] [--request-id N] [--seq N [--then-seq M]]
 //   raw_publisher [...] command --bow nan --stern 0 [--count 5] [--source-id fuzz]
+//   raw_publisher [...] state --ahead-s 3600 [--readers 3]
 //
 // `reference` writes one DepthReference (target as given, parsed with strtod so nan/inf/-inf
 // work; --stale-s back-dates stamp_ns, --ahead-s dates it in the future) once the autopilot's reader is
@@ -11,7 +12,10 @@
 // request (accepted or rejected), the same writer writes it again as request id + 1 with seq M (a seq
 // that does not move forward when M <= N). `command` writes --count HydroplaneCommands, each answering the latest plant
 // step read from the state topic (so lockstep would accept it if it were valid), one per new
-// state so none is overwritten in the plant's keep-last reader. Exit: 0 written and acknowledged,
+// state so none is overwritten in the plant's keep-last reader. `state` copies the latest VehicleState of the
+// vehicle and writes it once from a writer of its own with stamp_ns --ahead-s in the future (the plant's
+// identity: a process holding its credentials, gone wrong), once --readers readers are matched (its own
+// reader counts: Cyclone matches a participant's own reader and writer). Exit: 0 written and acknowledged,
 // 1 not acknowledged or no new state in time, 2 usage, 3 no peer discovered.
 #include <spdlog/spdlog.h>
 
@@ -176,6 +180,43 @@ int publish_commands(const dive::node::CommonOptions& o, double bow, double ster
   std::printf("%d commands acknowledged\n", count);
   return kOk;
 }
+int publish_state(const dive::node::CommonOptions& o, double ahead_s, int readers, dds::Duration timeout) {
+  const auto qos = dds::load_qos_profiles(o.config_dir + "/qos.yaml");
+  auto participant = dive::node::make_participant(o);
+  auto state_topic = dds::make_topic<dive_VehicleState>(participant, qos);
+  dds::Reader<dive_VehicleState> state_reader(participant, state_topic, dds::profile_for<dive_VehicleState>(qos));
+  dds::Writer<dive_VehicleState> writer(participant, state_topic, dds::profile_for<dive_VehicleState>(qos));
+  if (!writer.wait_for_readers(readers, timeout)) {
+    std::fprintf(stderr, "raw_publisher: fewer than %d VehicleState readers on domain %d\n", readers, o.domain);
+    return kNoPeer;
+  }
+  dds::WaitSet waitset(participant);
+  dds::ReadCondition state_ready(state_reader);
+  waitset.attach(state_ready);
+  const auto deadline = Clock::now() + timeout;
+  std::optional<dive_VehicleState> latest;
+  while (!latest) {
+    for (const auto& s : state_reader.take())
+      if (dds::get_string(s.vehicle_id) == o.vehicle_id) latest = s;
+    if (latest) break;
+    const auto left = deadline - Clock::now();
+    if (left <= Clock::duration::zero()) {
+      std::fprintf(stderr, "raw_publisher: no state of vehicle '%s'\n", o.vehicle_id.c_str());
+      return kFailed;
+    }
+    waitset.wait(std::chrono::duration_cast<dds::Duration>(left));
+  }
+  dive_VehicleState st = *latest;
+  st.seq = 1;  // this writer's first sample: only the stamp is wrong
+  st.stamp_ns = dds::wall_clock_ns() + static_cast<std::int64_t>(ahead_s * 1e9);
+  writer.write(st);
+  if (!writer.wait_for_acks(timeout)) {
+    std::fprintf(stderr, "raw_publisher: state not acknowledged\n");
+    return kFailed;
+  }
+  std::printf("state step %llu stamped %.1f s ahead: acknowledged\n", static_cast<unsigned long long>(st.step), ahead_s);
+  return kOk;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -207,9 +248,18 @@ int main(int argc, char** argv) {
   cmd->add_option("--stern", stern_text, "Stern plane angle in rad (nan, inf, -inf accepted)");
   cmd->add_option("--count", count, "Number of commands, one per new plant state")->check(CLI::Range(1, 100000));
   cmd->add_option("--source-id", source_id, "source_id field")->capture_default_str();
+  double state_ahead_s = 3600.0;
+  auto* state = app.add_subcommand("state", "Publish one VehicleState stamped in the future");
+  state->add_option("--ahead-s", state_ahead_s, "Date stamp_ns this many seconds in the future")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  int state_readers = 1;
+  state->add_option("--readers", state_readers, "Matched readers to wait for (its own included)")
+      ->check(CLI::Range(1, 100));
   if (const auto rc = dive::test_program::parse(app, common, argc, argv, kUsage)) return *rc;
   // An authenticated but malformed writer: the identity whose permission covers the topic it writes.
-  if (const int rc = dive::node::check_security(common, *cmd ? "autopilot" : "operator", "raw_publisher")) return rc;
+  const char* identity = *cmd ? "autopilot" : *state ? "plant" : "operator";
+  if (const int rc = dive::node::check_security(common, identity, "raw_publisher")) return rc;
   const auto timeout = std::chrono::duration_cast<dds::Duration>(std::chrono::duration<double>(timeout_s));
   try {
     if (*ref) {
@@ -221,6 +271,7 @@ int main(int argc, char** argv) {
       ref_args.target_m = *target;
       return publish_reference(common, ref_args, timeout);
     }
+    if (*state) return publish_state(common, state_ahead_s, state_readers, timeout);
     const auto bow = parse_double(bow_text), stern = parse_double(stern_text);
     if (!bow || !stern) {
       std::fprintf(stderr, "raw_publisher: --bow/--stern must be numbers\n");

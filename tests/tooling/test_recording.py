@@ -76,6 +76,17 @@ def test_fault_time_is_the_recorded_vehicle_time_at_injection():
     assert got == [{"target": "dive-autopilot", "sim_time_s": 40.02, "watch_sim_time_s": 37.0}]
 
 
+def test_a_heal_is_placed_on_the_same_recorded_clock():
+    recv_ns = [1000, 2000, 3000, 4000]
+    sim_s = [50.0, 60.0, 70.0, 80.0]
+    faults = [{"target": "dive-autopilot", "sim_time_s": 37.0, "wall_ns": 1500,
+               "healed_sim_time_s": 55.0, "healed_wall_ns": 3500}]
+    got = rec.fault_times_from_recording(faults, recv_ns, sim_s, 10.0)
+    # Injected when the vehicle was at 60 s, healed at 80 s: 20 s of outage from t0 = 10 s.
+    assert got[0]["sim_time_s"] == 50.0 and got[0]["healed_sim_time_s"] == 70.0
+    assert "healed_wall_ns" not in got[0] and "wall_ns" not in got[0]
+
+
 def test_a_mission_resend_is_what_the_watchdog_marks_as_one_on_the_states_clock():
     # The watchdog's re-send keeps the request id and is marked (DepthReference.mission_resend); an
     # operator's request is not, whatever its id or stamp.

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <utility>
 
 #include "control/depth_autopilot.hpp"
 #include "model/dive_plane_model.hpp"
@@ -264,4 +266,44 @@ TEST(DepthAutopilot, AHandBackMidDescentLandsOnTheTarget) {
   s.heave_ftps = 0.82;
   const double deepest_ft = fly_deepest_ft(ap, s, 95.6, 400.0, 5.0, {});
   EXPECT_LE(deepest_ft - 95.6, 0.33);
+}
+
+namespace {
+// Time after the hand-back until the vehicle is within band_ft of target_ft for good, and the peak past it.
+std::pair<double, double> handback_settle(double short_ft, double closing_ftps, double band_ft,
+                                          double tolerance_ft = dive::sim::SimConfig{}.command.landing_tolerance_ft) {
+  dive::sim::SimConfig cfg;
+  cfg.command.landing_tolerance_ft = tolerance_ft;
+  auto ap = make_autopilot(cfg);
+  const double target_ft = 95.6, tracking_s = 5.0;
+  PlantState s = at_depth(target_ft - short_ft);
+  s.heave_ftps = closing_ftps;
+  const dive::model::DivePlaneModel plant(dive::sim::SimConfig{}.plant);
+  ap.set_target(target_ft, 0.0);
+  PlaneAngles applied{};
+  double last_outside_s = 0.0, past_ft = 0.0;
+  for (int k = 0; k * kStepS < 300.0; ++k) {
+    const bool tracking = k * kStepS < tracking_s;
+    ap.track_applied(tracking);
+    const auto out = ap.update({s, k * kStepS, applied});
+    applied = tracking ? PlaneAngles{} : out.command;
+    for (int j = 0; j < 4; ++j) s = plant.step_rk4(s, applied, {}, kStepS / 4);
+    if (std::abs(s.depth_ft - target_ft) > band_ft) last_outside_s = k * kStepS;
+    past_ft = std::max(past_ft, s.depth_ft - target_ft);
+  }
+  return {last_outside_s - tracking_s, past_ft};
+}
+}  // namespace
+
+// Handed back 1.23 m (4.03 ft) short and closing at 0.066 m/s (0.217 ft/s), as in a faults soak after
+// SAFE: coasting at that rate covers the 0.63 m to the 0.6 m band in 9.5 s. Braked to never cross, the
+// vehicle stopped 1 m short and took 33.4 s; allowed its 3 cm past the target, 14.2 s. Never past by
+// more than the tolerance.
+TEST(DepthAutopilot, AHandBackCloseToTheTargetDoesNotStopShort) {
+  const double tolerance_ft = dive::sim::SimConfig{}.command.landing_tolerance_ft;
+  const auto [settle_s, past_ft] = handback_settle(4.03, 0.217, 1.97);
+  EXPECT_LE(past_ft, tolerance_ft + 0.01);
+  EXPECT_LE(settle_s, 20.0);
+  // The same with no tolerance: the stop short this test is about.
+  EXPECT_GT(handback_settle(4.03, 0.217, 1.97, 0.0).first, 30.0);
 }

@@ -141,14 +141,18 @@ def fault_times_from_recording(faults, recv_ns, sim_s, t0):
     recording (the first state the recorder received after it), the same clock the fallback entries are
     read on. The progress sample that triggered the injection is divectl's 20 Hz watch: in lockstep at
     ~65x it lags the vehicle by up to ~3 s of simulated time, which made a 0.1 s detection read 1.3 s."""
+    def sim_at(ns):
+        return round(sim_s[min(bisect.bisect_left(recv_ns, ns), len(recv_ns) - 1)] - t0, 2)
+
     out = []
     for f in faults:
         f = dict(f)
-        wall_ns = f.pop("wall_ns", None)
+        wall_ns, healed_wall_ns = f.pop("wall_ns", None), f.pop("healed_wall_ns", None)
         if wall_ns is not None and recv_ns:
-            i = min(bisect.bisect_left(recv_ns, wall_ns), len(recv_ns) - 1)
             f["watch_sim_time_s"] = f["sim_time_s"]
-            f["sim_time_s"] = round(sim_s[i] - t0, 2)
+            f["sim_time_s"] = sim_at(wall_ns)
+        if healed_wall_ns is not None and recv_ns:  # the restart or SIGCONT, on the same clock
+            f["healed_sim_time_s"] = sim_at(healed_wall_ns)
         out.append(f)
     return out
 
