@@ -9,7 +9,7 @@
       and the incomplete measurement, and prints no settling time.
   refused_state_is_an_error  the same, with the autopilot stopped after the acknowledgement (the lockstep
       plant then holds its step, so nothing can settle); a writer with the plant's credentials writes one
-      state of the vehicle stamped an hour ahead. divectl refuses it as the services do
+      valid state of the vehicle stamped an hour ahead. divectl refuses it as the services do
       (docs/wire-validation.md) and exits 4 naming it; continued, the autopilot flies on.
 
 The clean run (0 states and statuses lost, Table 3 two-sided against the paper) is closed_loop_dds_test.py
@@ -72,13 +72,17 @@ def refused_state_is_an_error(args):
         p = subprocess.Popen([s.exe("divectl"), "depth", "10", "--unit", "ft", "--wait", "--timeout-s", "120"],
                              env=s.env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         try:
-            first = p.stdout.readline()
-            assert first.startswith("requested depth"), (first, p.poll())
+            before = []
+            for line in p.stdout:
+                before.append(line)
+                if line.startswith("requested depth"):
+                    break
+            assert before and before[-1].startswith("requested depth"), (before, p.poll())
             autopilot.send_signal(signal.SIGSTOP)
-            # Its own reader, divectl's and the stopped autopilot's (still matched: its lease outlives this).
-            r = s.raw("--enclave", "plant", "state", "--ahead-s", "3600", "--readers", "3")
+            # divectl's reader and the stopped autopilot's (still matched: its lease outlives this).
+            r = s.raw("--enclave", "plant", "state", "--ahead-s", "3600", "--readers", "2")
             assert r.returncode == 0, r
-            out = first + p.stdout.read()
+            out = "".join(before) + p.stdout.read()
             p.wait(timeout=60)
         finally:
             autopilot.send_signal(signal.SIGCONT)

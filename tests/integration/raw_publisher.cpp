@@ -12,10 +12,9 @@
 // request (accepted or rejected), the same writer writes it again as request id + 1 with seq M (a seq
 // that does not move forward when M <= N). `command` writes --count HydroplaneCommands, each answering the latest plant
 // step read from the state topic (so lockstep would accept it if it were valid), one per new
-// state so none is overwritten in the plant's keep-last reader. `state` copies the latest VehicleState of the
-// vehicle and writes it once from a writer of its own with stamp_ns --ahead-s in the future (the plant's
-// identity: a process holding its credentials, gone wrong), once --readers readers are matched (its own
-// reader counts: Cyclone matches a participant's own reader and writer). Exit: 0 written and acknowledged,
+// state so none is overwritten in the plant's keep-last reader. `state` writes one valid VehicleState of the
+// vehicle stamped --ahead-s in the future (the plant's identity: a process holding its credentials, gone
+// wrong) once --readers readers are matched. Exit: 0 written and acknowledged,
 // 1 not acknowledged or no new state in time, 2 usage, 3 no peer discovered.
 #include <spdlog/spdlog.h>
 
@@ -184,37 +183,25 @@ int publish_state(const dive::node::CommonOptions& o, double ahead_s, int reader
   const auto qos = dds::load_qos_profiles(o.config_dir + "/qos.yaml");
   auto participant = dive::node::make_participant(o);
   auto state_topic = dds::make_topic<dive_VehicleState>(participant, qos);
-  dds::Reader<dive_VehicleState> state_reader(participant, state_topic, dds::profile_for<dive_VehicleState>(qos));
   dds::Writer<dive_VehicleState> writer(participant, state_topic, dds::profile_for<dive_VehicleState>(qos));
   if (!writer.wait_for_readers(readers, timeout)) {
     std::fprintf(stderr, "raw_publisher: fewer than %d VehicleState readers on domain %d\n", readers, o.domain);
     return kNoPeer;
   }
-  dds::WaitSet waitset(participant);
-  dds::ReadCondition state_ready(state_reader);
-  waitset.attach(state_ready);
-  const auto deadline = Clock::now() + timeout;
-  std::optional<dive_VehicleState> latest;
-  while (!latest) {
-    for (const auto& s : state_reader.take())
-      if (dds::get_string(s.vehicle_id) == o.vehicle_id) latest = s;
-    if (latest) break;
-    const auto left = deadline - Clock::now();
-    if (left <= Clock::duration::zero()) {
-      std::fprintf(stderr, "raw_publisher: no state of vehicle '%s'\n", o.vehicle_id.c_str());
-      return kFailed;
-    }
-    waitset.wait(std::chrono::duration_cast<dds::Duration>(left));
-  }
-  dive_VehicleState st = *latest;
-  st.seq = 1;  // this writer's first sample: only the stamp is wrong
+  // A vehicle at rest at 3 m, every field valid: only the stamp is wrong.
+  dive_VehicleState st{};
+  dds::set_string(st.vehicle_id, o.vehicle_id);
+  st.seq = 1;
+  st.step = 1;
+  st.sim_time_s = 0.02;
+  st.depth_m = 3.0;
   st.stamp_ns = dds::wall_clock_ns() + static_cast<std::int64_t>(ahead_s * 1e9);
   writer.write(st);
   if (!writer.wait_for_acks(timeout)) {
     std::fprintf(stderr, "raw_publisher: state not acknowledged\n");
     return kFailed;
   }
-  std::printf("state step %llu stamped %.1f s ahead: acknowledged\n", static_cast<unsigned long long>(st.step), ahead_s);
+  std::printf("state stamped %.1f s ahead: acknowledged\n", ahead_s);
   return kOk;
 }
 }  // namespace
