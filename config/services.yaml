@@ -17,7 +17,7 @@ plant:
                               # on every command-source change
 autopilot:
   # The accepted depth range is not set here: it is watchdog.yaml operating_limits.[min,max]_depth_m
-  # shrunk by operating_limits.target_margin_m (today [0, 299] m), so there is one max depth.
+  # shrunk by operating_limits.surface_target_margin_m and target_margin_m (today [0, 299] m), so there is one max depth.
   max_depth_rate_mps: 0.25    # reference rate limit for requests carrying 0 and the largest one accepted:
                               # level-pitch heave with the bow at 30 deg holds 0.28 m/s; the paper's 30 ft
                               # step peaks at 0.205 m/s (unchanged); below the watchdog's 2 m/s limit (checked)
