@@ -68,20 +68,20 @@ def test_plant_counters_sum_the_last_row_of_each_writer():
     assert rec.last_counters([]) is None
 
 
-def test_fault_time_is_the_recorded_vehicle_time_at_injection():
-    recv_ns = [1000, 2000, 3000]
+def test_fault_time_is_the_vehicle_time_of_the_first_state_written_after_the_injection():
+    stamp_ns = [1000, 2000, 3000]
     sim_s = [50.0, 50.02, 50.04]
     faults = [{"target": "dive-autopilot", "sim_time_s": 37.0, "wall_ns": 1500}]
-    got = rec.fault_times_from_recording(faults, recv_ns, sim_s, 10.0)
+    got = rec.fault_times_from_recording(faults, stamp_ns, sim_s, 10.0)
     assert got == [{"target": "dive-autopilot", "sim_time_s": 40.02, "watch_sim_time_s": 37.0}]
 
 
-def test_a_heal_is_placed_on_the_same_recorded_clock():
-    recv_ns = [1000, 2000, 3000, 4000]
+def test_a_heal_is_placed_on_the_same_clock():
+    stamp_ns = [1000, 2000, 3000, 4000]
     sim_s = [50.0, 60.0, 70.0, 80.0]
     faults = [{"target": "dive-autopilot", "sim_time_s": 37.0, "wall_ns": 1500,
                "healed_sim_time_s": 55.0, "healed_wall_ns": 3500}]
-    got = rec.fault_times_from_recording(faults, recv_ns, sim_s, 10.0)
+    got = rec.fault_times_from_recording(faults, stamp_ns, sim_s, 10.0)
     # Injected when the vehicle was at 60 s, healed at 80 s: 20 s of outage from t0 = 10 s.
     assert got[0]["sim_time_s"] == 50.0 and got[0]["healed_sim_time_s"] == 70.0
     assert "healed_wall_ns" not in got[0] and "wall_ns" not in got[0]
@@ -190,3 +190,16 @@ def test_exclusive_ownership_drops_are_explained_up_to_sample_lost():
     assert acc["dive/hydroplane_command"]["missing"] == 50 and rec.unaccounted(acc) == {}
     acc = rec.sample_accounting([topic("dive/hydroplane_command", owned, exclusive=True, sample_lost=40)])
     assert rec.unaccounted(acc) == {"dive/hydroplane_command": 10}
+
+
+def test_fault_and_fallback_share_the_writers_clock_not_the_recorders_drains():
+    # A lockstep burst: 51 states written 0.1 ms apart, all taken in one 5 ms drain (one recv_ns); the
+    # autopilot is killed after the last of them, and the watchdog's fallback is written 264 ms later,
+    # after which the plant goes on. On recv_ns the kill read as the burst's first state (1.0 s early).
+    stamp_ns = [1_000_000 + 100_000 * k for k in range(51)] + [270_000_000]
+    sim_s = [106.5 + 0.02 * k for k in range(51)] + [107.52]
+    faults = [{"target": "dive-autopilot", "action": "kill", "sim_time_s": 0.0, "wall_ns": 6_100_000}]
+    fault = rec.fault_times_from_recording(faults, stamp_ns, sim_s, 0.0)[0]
+    events = [{"recv_ns": "5000000", "stamp_ns": "269000000", "mode": "1", "reason": "2", "detail": "late"}]
+    (fallback_s, mode, _, _), = rec.mode_timeline(events, stamp_ns, sim_s)
+    assert fault["sim_time_s"] == 107.52 and fallback_s == 107.52 and mode == "BACKUP"

@@ -10,7 +10,7 @@ import os
 
 from .names import MODES, REASONS
 
-STATE_COLUMNS = ("recv_ns", "step", "sim_time_s", "depth_m", "pitch_rad", "heave_velocity_mps", "pitch_rate_radps",
+STATE_COLUMNS = ("recv_ns", "stamp_ns", "step", "sim_time_s", "depth_m", "pitch_rad", "heave_velocity_mps", "pitch_rate_radps",
                  "bow_applied_rad", "stern_applied_rad")
 STATUS_COLUMNS = ("step", "reference_depth_m", "omega1", "omega2", "mu1", "mu2", "sigma1", "sigma2")
 PLANT_COUNTERS = ("overruns", "commands_applied", "commands_rejected", "command_timeouts", "state_write_timeouts",
@@ -136,33 +136,37 @@ def plant_counters(rec):
     return last_counters(read_csv(path, ("writer",) + PLANT_COUNTERS))
 
 
-def fault_times_from_recording(faults, recv_ns, sim_s, t0):
-    """Each fault's simulated time as the vehicle's time at the wall instant it was injected, from the
-    recording (the first state the recorder received after it), the same clock the fallback entries are
-    read on. The progress sample that triggered the injection is divectl's 20 Hz watch: in lockstep at
-    ~65x it lags the vehicle by up to ~3 s of simulated time, which made a 0.1 s detection read 1.3 s."""
+def fault_times_from_recording(faults, stamp_ns, sim_s, t0):
+    """Each fault's simulated time as the vehicle's time at the wall instant it was injected: the first
+    state the plant wrote after it (the states' stamp_ns, this host's wall clock as the injection's), the
+    same clock the fallback entries are read on (mode_timeline). The progress sample that triggered the
+    injection is divectl's 20 Hz watch: in lockstep at ~65x it lags the vehicle by up to ~3 s of
+    simulated time, which made a 0.1 s detection read 1.3 s. Nor is the recorder's receive time a clock
+    for this: it drains every 5 ms, and at 54x the 50 states of one drain shared one recv_ns, which put a
+    kill a whole second of vehicle time before it happened (a 0.08 s detection read 1.08 s)."""
     def sim_at(ns):
-        return round(sim_s[min(bisect.bisect_left(recv_ns, ns), len(recv_ns) - 1)] - t0, 2)
+        return round(sim_s[min(bisect.bisect_left(stamp_ns, ns), len(stamp_ns) - 1)] - t0, 2)
 
     out = []
     for f in faults:
         f = dict(f)
         wall_ns, healed_wall_ns = f.pop("wall_ns", None), f.pop("healed_wall_ns", None)
-        if wall_ns is not None and recv_ns:
+        if wall_ns is not None and stamp_ns:
             f["watch_sim_time_s"] = f["sim_time_s"]
             f["sim_time_s"] = sim_at(wall_ns)
-        if healed_wall_ns is not None and recv_ns:  # the restart or SIGCONT, on the same clock
+        if healed_wall_ns is not None and stamp_ns:  # the restart or SIGCONT, on the same clock
             f["healed_sim_time_s"] = sim_at(healed_wall_ns)
         out.append(f)
     return out
 
 
-def mode_timeline(events, recv_ns, sim_s):
+def mode_timeline(events, stamp_ns, sim_s):
     """Supervisor events (recorded rows) as (sim time, mode, reason, detail), each event placed at the
-    vehicle's time when the recorder received it; names from the IDL."""
+    vehicle's time when the watchdog wrote it (the first state the plant wrote after the event's stamp_ns;
+    both are this host's wall clock: see fault_times_from_recording); names from the IDL."""
     def sim_at(ns):
-        return sim_s[min(bisect.bisect_left(recv_ns, ns), len(sim_s) - 1)]
-    return [(sim_at(int(e["recv_ns"])), MODES[int(e["mode"])], REASONS[int(e["reason"])], e["detail"]) for e in events]
+        return sim_s[min(bisect.bisect_left(stamp_ns, ns), len(sim_s) - 1)]
+    return [(sim_at(int(e["stamp_ns"])), MODES[int(e["mode"])], REASONS[int(e["reason"])], e["detail"]) for e in events]
 
 
 def time_in_mode(timeline, t0, end):
@@ -243,8 +247,9 @@ def analyse(run_dir, profile, t0, end, schedule):
     with open(os.path.join(rec, "record_summary.json")) as f:
         record = json.load(f)
     recv = [int(r["recv_ns"]) for r in states]
+    stamps = [int(r["stamp_ns"]) for r in states]
     sim = [float(r["sim_time_s"]) for r in states]
-    timeline = mode_timeline(events, recv, sim)
+    timeline = mode_timeline(events, stamps, sim)
     mode_time, entries, final_mode = time_in_mode(timeline, t0, end)
     settle = profile.get("pass", {}).get("settle_after_s", 200.0)
     depth = [float(r["depth_m"]) for r in states]
