@@ -30,9 +30,11 @@ def phases(run_dir, t0_s, kill_s):
     """(peak beyond target under the backup, peak after the hand-back, depth at the hand-back), metres."""
     rec = os.path.join(run_dir, "recording")
     with open(os.path.join(rec, "vehicle_state.csv")) as f:
-        states = [(int(r["recv_ns"]), float(r["sim_time_s"]), float(r["depth_m"])) for r in csv.DictReader(f)]
+        # The writers' stamps (this host's wall clock), not the recorder's drain times: see
+        # tools/dive/recording.py fault_times_from_recording.
+        states = [(int(r["stamp_ns"]), float(r["sim_time_s"]), float(r["depth_m"])) for r in csv.DictReader(f)]
     with open(os.path.join(rec, "supervisor_event.csv")) as f:
-        events = [(int(r["recv_ns"]), r["mode"]) for r in csv.DictReader(f)]
+        events = [(int(r["stamp_ns"]), r["mode"]) for r in csv.DictReader(f)]
     kill_sim = t0_s + kill_s
     kill_ns = next(ns for ns, t, _ in states if t >= kill_sim)
     handback_ns = next((ns for ns, mode in events if ns > kill_ns and mode == NOMINAL), None)
