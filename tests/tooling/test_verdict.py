@@ -28,11 +28,12 @@ def test_non_finite_state_fails():
 def test_each_threshold_at_and_beyond_its_bound():
     limits = {"max_settled_error_m": 0.2, "max_pitch_deg": 3.0, "max_lost_samples": 0, "min_depth_m": 0.0,
               "max_depth_m": 40.0, "max_plane_rate_rms_degps": 0.5, "final_mode": "NOMINAL",
-              "max_backup_fraction": 0.0, "max_plant_overruns": 0, "max_state_write_errors": 0}
+              "max_backup_fraction": 0.0, "max_fallbacks": 0, "max_plant_overruns": 0, "max_state_write_errors": 0}
     assert verdict({"pass": limits}, summary()) == []  # at the bound passes
     worse = summary(max_settled_error_m=0.21, max_pitch_deg=3.5, lost_samples_reliable_topics=1, min_depth_m=-0.5,
                     max_depth_m=41.0, plane_rate_rms_degps={"bow": 0.4, "stern": 0.6}, final_mode="BACKUP",
-                    backup_fraction=0.01, plant_counters={"overruns": 3, "state_write_errors": 1})
+                    backup_fraction=0.01, plant_counters={"overruns": 3, "state_write_errors": 1},
+                    fallback_entries=[{"sim_time_s": 50.0, "reason": "TRACKING_ERROR"}])
     fails = verdict({"pass": limits}, worse)
     assert sorted(f.split(":")[0] for f in fails) == sorted(limits)
     assert "max_plant_overruns: 3 vs 0" in fails

@@ -17,7 +17,7 @@ FAULT_TARGETS = {"dive-autopilot", "dive-watchdog"}
 WALL_PAUSE_TARGETS = {"dive-plant", "dive-record"}
 # Files of the config directory a profile may override (the services validate the result).
 CONFIG_FILES = {"plant.yaml", "autopilot.yaml", "services.yaml", "watchdog.yaml"}
-PASS_KEYS = {"max_detection_s", "max_settled_error_m", "max_beyond_target_m", "max_pitch_deg", "final_mode", "max_backup_fraction", "max_lost_samples",
+PASS_KEYS = {"max_detection_s", "max_settled_error_m", "max_beyond_target_m", "max_pitch_deg", "final_mode", "max_backup_fraction", "max_fallbacks", "max_lost_samples",
              "expect_fallback", "min_depth_m", "max_depth_m", "settle_after_s",
              "max_plane_rate_rms_degps", "max_plant_overruns", "max_state_write_errors"}
 # A gust step's heave force (N) and pitch moment (N m), as the plant's --environment file takes them.

@@ -8,6 +8,7 @@ THRESHOLDS = [
     ("max_beyond_target_m", lambda s: s["max_beyond_target_m"], lambda a, b: a <= b),
     ("max_pitch_deg", lambda s: s["max_pitch_deg"], lambda a, b: a <= b),
     ("max_backup_fraction", lambda s: s["backup_fraction"], lambda a, b: a <= b),
+    ("max_fallbacks", lambda s: len(s["fallback_entries"]), lambda a, b: a <= b),
     ("max_lost_samples", lambda s: s["lost_samples_reliable_topics"], lambda a, b: a <= b),
     ("min_depth_m", lambda s: s["min_depth_m"], lambda a, b: a >= b),
     ("max_plane_rate_rms_degps", lambda s: max(s["plane_rate_rms_degps"].values(), default=0.0), lambda a, b: a <= b),
