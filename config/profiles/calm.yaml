@@ -8,8 +8,11 @@ commands:
     - {at_s: 0, depth_m: 29.144}
     - {at_s: 300, depth_m: 20.0}
 pass:
-  max_settled_error_m: 0.1   # |h - target| once 200 s have passed since the last command
-  max_pitch_deg: 1.0
+  # Each limit is at most twice the worst measured: 20 seeds of one period (`dive-soak campaign`) and the
+  # CI hour, docs/soak.md "Limits against 20 seeds"; a limit further out says its physical reason.
+  max_settled_error_m: 0.055   # |h - target| once 200 s have passed since the last command; worst 0.0277 m
+  max_pitch_deg: 0.006         # worst 0.003 deg (every run)
   final_mode: NOMINAL
-  max_backup_fraction: 0.05  # share of the run outside NOMINAL (start-up takes ~10 s)
+  max_fallbacks: 0             # no fault: the watchdog never takes over (0 in every run measured)
+  max_backup_fraction: 0.0
   max_lost_samples: 0

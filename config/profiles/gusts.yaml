@@ -17,8 +17,11 @@ gusts:
     - {at_s: 150, duration_s: 60, force_z_n: 35585.772922084, moment_m_nm: 271163.5896662801}
     - {at_s: 450, duration_s: 60, force_z_n: -35585.772922084, moment_m_nm: -271163.5896662801}
 pass:
-  max_settled_error_m: 0.3
-  max_pitch_deg: 3.0
+  # Each limit is at most twice the worst measured: 20 seeds of one period (`dive-soak campaign`) and the
+  # CI hour, docs/soak.md "Limits against 20 seeds"; a limit further out says its physical reason.
+  max_settled_error_m: 0.05    # worst 0.025 m
+  max_pitch_deg: 0.088         # worst 0.0444 deg
   final_mode: NOMINAL
-  max_backup_fraction: 0.05
+  max_fallbacks: 0             # no fault: the watchdog never takes over (0 in every run measured)
+  max_backup_fraction: 0.0
   max_lost_samples: 0

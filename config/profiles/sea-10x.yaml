@@ -9,8 +9,11 @@ commands:
     - {at_s: 0, depth_m: 29.144}
     - {at_s: 300, depth_m: 20.0}
 pass:
+  # Not the law's performance (the paper does not control this sea) but the vehicle's safety: the
+  # watchdog's operating limits, so these stand far from the measured (pitch at most 1.66 deg, depth
+  # 16.9-31.8 m: docs/soak.md "Limits against 20 seeds").
   expect_fallback: true      # at least one BACKUP entry for a non-convergence reason
-  max_pitch_deg: 20.0        # the operating limit
-  min_depth_m: 0.0
-  max_depth_m: 300.0
+  max_pitch_deg: 20.0        # watchdog.yaml operating_limits.max_pitch_deg
+  min_depth_m: 0.0           # below the surface
+  max_depth_m: 300.0         # watchdog.yaml operating_limits.max_depth_m
   max_lost_samples: 0

@@ -8,11 +8,13 @@ commands:
     - {at_s: 0, depth_m: 29.144}
     - {at_s: 300, depth_m: 20.0}
 pass:
-  # Settled error 200 s after each command, waves included. At the sea this profile names (the DDS plant
-  # drew the disturbance 1.41x too strong until issue 9), 0.20-0.23 m over seeds 55-57 with no fallback;
-  # 1.0 m is the session-2 threshold, restored (it had been loosened to 1.5 m against the 1.41x sea).
-  max_settled_error_m: 1.0
-  max_pitch_deg: 5.0
+  # Each limit is at most twice the worst measured: 20 seeds of one period (`dive-soak campaign`) and the
+  # CI hour, docs/soak.md "Limits against 20 seeds"; a limit further out says its physical reason.
+  max_settled_error_m: 0.58    # 200 s after each command, waves included; worst 0.2907 m (the CI hour)
+  max_pitch_deg: 2.0           # worst 1.0415 deg (the CI hour)
   final_mode: NOMINAL
-  max_backup_fraction: 0.2
+  # One SATURATION take-over an hour at seed 55 (11 s of BACKUP, the stern plane at its stop); none in
+  # 20 seeds x 600 s.
+  max_fallbacks: 2
+  max_backup_fraction: 0.0062
   max_lost_samples: 0

@@ -48,12 +48,11 @@ commands:
     - {at_s: 0, depth_m: 29.144}
     - {at_s: 300, depth_m: 20.0}
 pass:
-  max_settled_error_m: 0.35
-  max_pitch_deg: 2.0
+  # Each limit is at most twice the worst measured: 20 seeds of one period (`dive-soak campaign`) and the
+  # CI hour, docs/soak.md "Limits against 20 seeds"; a limit further out says its physical reason.
+  max_settled_error_m: 0.35    # worst 0.218 m (the CI hour): the depth gauge's 0.05 m noise is in it
+  max_pitch_deg: 0.56          # worst 0.2844 deg
   final_mode: NOMINAL
-  # Restored to the session-2 budget (issue 9). It had been loosened to 10 % because a saturation take-over
-  # was handed back only once the noisy command came within 2 deg of the applied planes (up to 180 s of
-  # BACKUP an hour). Saturation is now a fault only with a loss of progress, and the hand-back compares
-  # the status and the planes of the same step, low-passed (docs/soak.md).
-  max_backup_fraction: 0.05
+  max_fallbacks: 0             # no fault: the watchdog never takes over (0 in every run measured)
+  max_backup_fraction: 0.0
   max_lost_samples: 0
