@@ -24,10 +24,14 @@ faults:
     - {at_s: 1050, action: pause, target: dive-plant, for_wall_s: 3}
     - {at_s: 1650, action: pause, target: dive-record, for_wall_s: 0.1}
 pass:
-  max_detection_s: 1.0
-  max_settled_error_m: 0.6    # |h - target| from 200 s after each operator command, restarts included
-  max_beyond_target_m: 0.3    # the peak past the target, whenever it comes (a restart, a hand-back)
-  max_pitch_deg: 2.0
+  # Each limit is at most twice the worst measured (20 seeds x 1800 s of `dive-soak campaign`, the CI hour,
+  # docs/soak.md "Limits against 20 seeds") or says its physical reason.
+  max_detection_s: 0.27       # the realtime failover budget (the 0.25 s status deadline and one 50 Hz step):
+                              # lockstep must not take longer in vehicle time; worst 0.06 s
+  max_settled_error_m: 0.37   # |h - target| from 200 s after each operator command, restarts included; worst 0.188 m
+  max_beyond_target_m: 0.3    # the peak past the target, whenever it comes (a restart, a hand-back); worst 0.188 m
+  max_pitch_deg: 0.37         # worst 0.189 deg
   final_mode: NOMINAL
-  max_backup_fraction: 0.15
+  max_backup_fraction: 0.15   # the faults' own backup time; worst 0.078 (a restarted autopilot matches in wall
+                              # time, so the faster the lockstep the longer the backup flies in vehicle time)
   max_lost_samples: 0

@@ -201,6 +201,13 @@ void PlantNode::pace_lockstep() {
   {
     const std::lock_guard lock(lanes_mutex_);
     if (!ack_due_) return;
+    if (ack_periods_to_skip_ > 0) {
+      --ack_periods_to_skip_;
+      ack_due_ = false;
+      states_since_ack_ = 0;
+      ack_due_guard_.set(false);
+      return;
+    }
   }
   bool acked = false;
   try {
@@ -214,6 +221,11 @@ void PlantNode::pace_lockstep() {
   if (!acked && ack_timeouts_++ % 100 == 0)
     spdlog::warn("dive-plant: a state reader did not acknowledge within {} s ({} of {} waits): it may lose states",
                  svc_.lockstep_ack_timeout_s, ack_timeouts_, ack_waits_);
+  ack_timeouts_in_a_row_ = acked ? 0 : ack_timeouts_in_a_row_ + 1;
+  if (ack_timeouts_in_a_row_ >= kAckTimeoutsBeforeSkipping) {
+    ack_timeouts_in_a_row_ = 0;
+    ack_periods_to_skip_ = kAckPeriodsSkipped;
+  }
   ack_due_ = false;
   states_since_ack_ = 0;
   ack_due_guard_.set(false);

@@ -29,7 +29,10 @@
 //   main thread waits (at most lockstep_ack_timeout_s) until every reliable reader acknowledged the
 //   states. Lockstep has no clock to hold it back, so without this a reader stalled for a fixed wall time
 //   (the recorder) falls behind by more states the faster the machine, and past the writer's history it
-//   loses them. Not in the listener: the acknowledgements arrive on Cyclone's threads.
+//   loses them. Not in the listener: the acknowledgements arrive on Cyclone's threads. After two waits
+//   in a row time out (a reader that is dead but still matched: a killed process's readers stay matched
+//   for the participant lease, 10 s), the next kAckPeriodsSkipped periods go unwaited, then it tries again:
+//   one dead reader slowed a faults day from 148x to 52x when every period waited for it.
 // - PlantStatus (counters, who commands the planes and since when) goes out per lane every
 //   status_period_s of wall time and at once on every command-source change. The loop never dies of a
 //   DDS error: a failed write is counted, reported in PlantStatus and a rate-limited log line, and the
@@ -139,6 +142,9 @@ class PlantNode {
   bool ack_due_ = false;
   dds::GuardCondition ack_due_guard_;
   std::uint64_t ack_waits_ = 0, ack_timeouts_ = 0;
+  static constexpr int kAckTimeoutsBeforeSkipping = 2;
+  static constexpr int kAckPeriodsSkipped = 16;
+  int ack_timeouts_in_a_row_ = 0, ack_periods_to_skip_ = 0;
   // Defence in depth behind the permissions: only writers offering one of the configured command
   // strengths drive the planes; the strength is read from the matched publication's QoS, never from
   // the sample (source_id is the sender's claim).
