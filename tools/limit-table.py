@@ -2,7 +2,10 @@
 """Each soak profile's pass limits beside what its runs measured: one markdown table per campaign folder.
 
   tools/dive-soak campaign config/profiles/calm.yaml --scales 0 --seeds 20 --duration-s 600 --out runs
-  tools/limit-table.py runs/campaign-calm-<time> [more campaign folders ...]
+  tools/limit-table.py runs/campaign-calm-<time> [more campaign folders ...] [--also RUN_DIR ...]
+
+--also adds single runs (a `dive-soak run` folder with its summary.json, e.g. the CI hours under
+build/default/tests/soak/runs) to the campaign of the same profile: the worst is then over both.
 
 For every limit in the profile's `pass:` section, the row gives the limit, the best, median and worst value
 over the runs, and limit / worst. A limit more than RATIO_FLAG times the worst measured value is marked:
@@ -59,16 +62,19 @@ def met(key, limit, summary):
     raise KeyError(key)
 
 
-def table(campaign_dir, config_dir):
+def table(campaign_dir, config_dir, extra_summaries=()):
     meta = json.load(open(os.path.join(campaign_dir, "campaign.json")))
     profile_path = os.path.join(config_dir, "profiles", f"{meta['profile']}.yaml")
     limits = load_profile(profile_path, config_dir).get("pass", {})
     summaries = [json.load(open(p)) for p in sorted(glob.glob(os.path.join(campaign_dir, "scale-*", "**", "summary.json"),
                                                             recursive=True))]
+    extra = [x for x in extra_summaries if x.get("profile") == meta["profile"]]
     passed = sum(1 for s in summaries if s["verdict"] == "PASS")
-    lines = [f"**{meta['profile']}**: {len(summaries)} runs of {meta['duration_s']:g} s (seeds {meta['first_seed']}-"
-             f"{meta['first_seed'] + meta['seeds'] - 1}, scale {', '.join(f'{x:g}' for x in meta['scales'])}), "
-             f"{passed} PASS, {meta['wall_s']:.0f} s of wall time",
+    also = "".join(f"; and {x['simulated_s']:g} s at the profile's own seed, {x['verdict']}" for x in extra)
+    summaries = summaries + extra
+    lines = [f"**{meta['profile']}**: {len(summaries) - len(extra)} runs of {meta['duration_s']:g} s (seeds "
+             f"{meta['first_seed']}-{meta['first_seed'] + meta['seeds'] - 1}, scale "
+             f"{', '.join(f'{x:g}' for x in meta['scales'])}), {passed} PASS, {meta['wall_s']:.0f} s of wall time{also}",
              "", "| limit | value | best | median | worst | limit / worst |", "|---|---|---|---|---|---|"]
     for key, limit in limits.items():
         if key in COUNTED:
@@ -95,8 +101,10 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("campaigns", nargs="+", help="campaign folders written by `dive-soak campaign`")
     ap.add_argument("--config", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "config"))
+    ap.add_argument("--also", nargs="*", default=[], help="single run folders (summary.json) to count as well")
     a = ap.parse_args()
-    print("\n\n".join(table(d, a.config) for d in a.campaigns))
+    extra = [json.load(open(p)) for d in a.also for p in glob.glob(os.path.join(d, "**", "summary.json"), recursive=True)]
+    print("\n\n".join(table(d, a.config, extra) for d in a.campaigns))
     return 0
 
 
