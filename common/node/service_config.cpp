@@ -42,10 +42,13 @@ void check_inside_watchdog_limits(const AutopilotServiceParams& a, const supervi
   const std::string surface_margin = "watchdog.yaml operating_limits.surface_target_margin_m (" +
                                      num(w.surface_target_margin_m) + " m)";
   const std::string margin = "watchdog.yaml operating_limits.target_margin_m (" + num(w.target_margin_m) + " m)";
-  if (a.min_depth_m - w.surface_target_margin_m < w.min_depth_m)
+  // The range is derived from these very values (load_service_config): a nanometre allows its rounding
+  // (-0.05 m + 1.05 m is 0.9999999999999999 m).
+  constexpr double kRoundingM = 1e-9;
+  if (a.min_depth_m - w.surface_target_margin_m < w.min_depth_m - kRoundingM)
     fail(file, "autopilot.min_depth_m", num(a.min_depth_m) + " m is too shallow",
          ">= watchdog.yaml operating_limits.min_depth_m (" + num(w.min_depth_m) + " m) plus " + surface_margin);
-  if (a.max_depth_m + w.target_margin_m > w.max_depth_m)
+  if (a.max_depth_m + w.target_margin_m > w.max_depth_m + kRoundingM)
     fail(file, "autopilot.max_depth_m", num(a.max_depth_m) + " m is too deep",
          "<= watchdog.yaml operating_limits.max_depth_m (" + num(w.max_depth_m) + " m) minus " + margin);
   if (!(a.max_depth_rate_mps < w.max_depth_rate_mps))

@@ -209,6 +209,28 @@ TEST(ConfigAcrossFiles, AnAutopilotDepthKeyInServicesYamlIsRefused) {
       << msg;
 }
 
+// The lockstep back-pressure bounds a reader's lag only inside the state writer's history (1024).
+TEST(ConfigAcrossFiles, AnAckPeriodBeyondTheStateHistoryIsRefused) {
+  const auto dir = config_with("ack_period", "services.yaml", "lockstep_ack_period_steps: 256",
+                               "lockstep_ack_period_steps: 1024");
+  expect_names(load_error(dir), dir, "services.yaml", "plant.lockstep_ack_period_steps",
+               "< qos.yaml profiles.state.writer_depth (1024)");
+}
+
+// Held longer than half the watchdog's 0.25 s status deadline, a state would make the autopilot look late.
+TEST(ConfigAcrossFiles, AnAckTimeoutNearTheStatusDeadlineIsRefused) {
+  const auto dir = config_with("ack_timeout", "services.yaml", "lockstep_ack_timeout_s: 0.1",
+                               "lockstep_ack_timeout_s: 0.2");
+  expect_names(load_error(dir), dir, "services.yaml", "plant.lockstep_ack_timeout_s",
+               "< half of watchdog.yaml detectors.status_deadline_s (0.125 s)");
+}
+
+// A surfacing is a target: the shallowest lies surface_target_margin_m below the -0.05 m limit.
+TEST(ConfigAcrossFiles, TheSurfaceMarginSetsTheShallowestTarget) {
+  const auto dir = config_with("surface", "watchdog.yaml", "surface_target_margin_m: 0.05", "surface_target_margin_m: 1.05");
+  EXPECT_NEAR(dive::node::load_service_config(dir).autopilot.min_depth_m, 1.0, 1e-12);
+}
+
 TEST(ConfigAcrossFiles, AMarginThatLeavesNoRangeIsRefused) {
   // [-0.05, 1] m shrunk by the 0.05 m surface margin and the 1 m deep one is the single depth 0 m: no range.
   const auto dir = config_with("no_range", "watchdog.yaml", "max_depth_m: 300.0", "max_depth_m: 1.0");
