@@ -222,7 +222,7 @@ void PlantNode::pace_lockstep() {
     spdlog::warn("dive-plant: a state reader did not acknowledge within {} s ({} of {} waits): it may lose states",
                  svc_.lockstep_ack_timeout_s, ack_timeouts_, ack_waits_);
   ack_timeouts_in_a_row_ = acked ? 0 : ack_timeouts_in_a_row_ + 1;
-  if (ack_timeouts_in_a_row_ >= kAckTimeoutsBeforeSkipping) {
+  if (ack_timeouts_in_a_row_ >= kAckTimeoutsBeforeSkipping && link_.command_reader.liveliness_changed().not_alive_count > 0) {
     ack_timeouts_in_a_row_ = 0;
     ack_periods_to_skip_ = kAckPeriodsSkipped;
   }

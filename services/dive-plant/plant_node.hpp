@@ -29,10 +29,12 @@
 //   main thread waits (at most lockstep_ack_timeout_s) until every reliable reader acknowledged the
 //   states. Lockstep has no clock to hold it back, so without this a reader stalled for a fixed wall time
 //   (the recorder) falls behind by more states the faster the machine, and past the writer's history it
-//   loses them. Not in the listener: the acknowledgements arrive on Cyclone's threads. After two waits
-//   in a row time out (a reader that is dead but still matched: a killed process's readers stay matched
-//   for the participant lease, 10 s), the next kAckPeriodsSkipped periods go unwaited, then it tries again:
-//   one dead reader slowed a faults day from 148x to 52x when every period waited for it.
+//   loses them. Not in the listener: the acknowledgements arrive on Cyclone's threads. A killed process's
+//   readers stay matched for the participant lease (10 s) and never acknowledge: waiting for them at every
+//   period slowed a faults day from 148x to 52x. So after two waits in a row time out while a matched
+//   command writer has lost its liveliness (a dead or stopped autopilot), the next kAckPeriodsSkipped
+//   periods go unwaited. Not for a reader that only lags (the recorder after a stall, whose process
+//   writes no command): skipping for it too lost 1,802-8,057 samples over a simulated day.
 // - PlantStatus (counters, who commands the planes and since when) goes out per lane every
 //   status_period_s of wall time and at once on every command-source change. The loop never dies of a
 //   DDS error: a failed write is counted, reported in PlantStatus and a rate-limited log line, and the
