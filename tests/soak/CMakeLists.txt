@@ -22,7 +22,7 @@ if(TARGET dive-record AND DEBIAN_PYTHON3)
   set_tests_properties(soak_determinism_faults PROPERTIES TIMEOUT 900 LABELS soak
                        FIXTURES_REQUIRED keystore ENVIRONMENT "${DIVE_TEST_SECURITY_ENV}")
   # Sample accounting (docs/soak.md): a clean short lockstep dive has recorded = written for every writer of
-  # every reliable topic; the same dive with the recorder stopped for 3 s of wall time FAILS on lost samples;
+  # every reliable topic; the same dive with the recorder stopped for 8 s of wall time FAILS on lost samples;
   # with the autopilot and the watchdog killed and restarted, the restarted writers are recorded = written too.
   foreach(case clean pause restart)
     add_test(NAME soak_accounting_${case}

@@ -1,6 +1,6 @@
 """Sample accounting in lockstep soaks (tools/dive-soak, docs/soak.md "Sample accounting"):
   clean  a short dive: every writer of every reliable topic has recorded = written, the verdict PASSES;
-  pause  the same dive with dive-record stopped (SIGSTOP) for 3 s of wall time: the writers go on past
+  pause  the same dive with dive-record stopped (SIGSTOP) for 8 s of wall time: the writers go on past
          their history, the recorder comes back to gaps and the verdict FAILS on lost samples;
   restart  the same dive with the autopilot and then the watchdog killed and restarted: as clean, the
          restarted processes' writers included (they wait for the recorder before their first write).
@@ -14,6 +14,10 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 SOAK = os.path.join(HERE, "..", "..", "tools", "dive-soak")
 DURATION_S = 120
+# The stalled recorder's run: the plant's lockstep back-pressure waits 0.1 s for it every 256 states, so the
+# 8 s stop lets the plant write 80 x 256 = 20,480 states (410 s of vehicle time from the stop at 40 s),
+# well past the writers' 8192-sample history (config/qos.yaml, services.yaml plant.lockstep_ack_*).
+PAUSE_DURATION_S = 600
 
 
 def soak(case, bin_dir, config, out):
@@ -23,7 +27,7 @@ def soak(case, bin_dir, config, out):
     # fall on the same sample.
     sequenced = ["--sequenced"] if case == "restart" else []
     r = subprocess.run([sys.executable, SOAK, "run", profile, "--mode", "lockstep", *sequenced,
-                        "--duration-s", str(DURATION_S), "--out", out, "--no-plots", "--bin-dir", bin_dir,
+                        "--duration-s", str(PAUSE_DURATION_S if case == "pause" else DURATION_S), "--out", out, "--no-plots", "--bin-dir", bin_dir,
                         "--config", config],
                        capture_output=True, text=True, timeout=600)
     print(r.stdout[-4000:], r.stderr[-2000:])
