@@ -47,11 +47,13 @@ profiles:
     max_blocking_s: 0.1
     history: keep_last
     depth: 16                  # readers: lockstep bursts; controllers take the latest anyway
-    writer_depth: 8192         # the plant keeps 164 s (50 Hz) of unacknowledged state for a lagging
+    writer_depth: 4096         # the plant keeps 82 s (50 Hz) of unacknowledged state for a lagging
                                # recorder: a loaded machine delays samples instead of losing them. In
                                # lockstep, with the plant's back-pressure (services.yaml plant.lockstep_ack_*),
-                               # a reader may lag 3.2 s of wall time: a recorder recovering from a 0.1 s
-                               # stop lagged more than 0.4 s (1024 states) and lost 649-3652 states
+                               # a reader may lag 1.6 s of wall time: a recorder recovering from a 0.1 s
+                               # stop lagged more than 0.4 s (1024 states) and lost 649-3652 states a day.
+                               # 8192 left a reader that fell further behind stuck for good, never given the
+                               # gap (integration_divectl_lost_state_is_an_error, 3 of 4 runs)
     durability: volatile
     deadline_s: 0.25
     liveliness: automatic
@@ -70,7 +72,7 @@ profiles:
     max_blocking_s: 0.1
     history: keep_last
     depth: 4
-    writer_depth: 8192         # unacknowledged commands kept for a lagging observer (recorder, divectl watch
+    writer_depth: 4096         # unacknowledged commands kept for a lagging observer (recorder, divectl watch
                                # --fleet): measured at 50 vehicles on a loaded machine, depth 4 lost 24
                                # commands per vehicle to divectl in 24 s, 1024 none; as deep as state
     durability: volatile       # a stale command must never reach a restarted plant
@@ -111,7 +113,7 @@ profiles:
     max_blocking_s: 0.1
     history: keep_last
     depth: 32                  # one per step; a recorder must lose none (soak target: 0 lost)
-    writer_depth: 8192         # unacknowledged status kept for a lagging recorder (see state)
+    writer_depth: 4096         # unacknowledged status kept for a lagging recorder (see state)
     durability: volatile
     deadline_s: 0.25           # only the autopilot writes it: a miss means the autopilot stalled
     liveliness: automatic

@@ -16,7 +16,7 @@ SOAK = os.path.join(HERE, "..", "..", "tools", "dive-soak")
 DURATION_S = 120
 # The stalled recorder's run: the plant's lockstep back-pressure waits 0.1 s for it every 256 states, so the
 # 8 s stop lets the plant write 80 x 256 = 20,480 states (410 s of vehicle time from the stop at 40 s),
-# well past the writers' 8192-sample history (config/qos.yaml, services.yaml plant.lockstep_ack_*).
+# well past the writers' 4096-sample history (config/qos.yaml, services.yaml plant.lockstep_ack_*).
 PAUSE_DURATION_S = 600
 
 

@@ -209,12 +209,12 @@ TEST(ConfigAcrossFiles, AnAutopilotDepthKeyInServicesYamlIsRefused) {
       << msg;
 }
 
-// The lockstep back-pressure bounds a reader's lag only inside the state writer's history (8192).
+// The lockstep back-pressure bounds a reader's lag only inside the state writer's history (4096).
 TEST(ConfigAcrossFiles, AnAckPeriodBeyondTheStateHistoryIsRefused) {
   const auto dir = config_with("ack_period", "services.yaml", "lockstep_ack_period_steps: 256",
-                               "lockstep_ack_period_steps: 8192");
+                               "lockstep_ack_period_steps: 4096");
   expect_names(load_error(dir), dir, "services.yaml", "plant.lockstep_ack_period_steps",
-               "< qos.yaml profiles.state.writer_depth (8192)");
+               "< qos.yaml profiles.state.writer_depth (4096)");
 }
 
 // Held longer than half the watchdog's 0.25 s status deadline, a state would make the autopilot look late.
