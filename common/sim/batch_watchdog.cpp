@@ -67,6 +67,7 @@ sv::SupervisorInputs BatchWatchdog::inputs(const VehicleReport& v, double step_s
   if (last_status_) gap_.law(last_status_->step, last_status_->command);
   in.command_gap_rad = gap_.gap_rad();
   in.model_tracking_error_m = envelope_error_m_;
+  in.target_depth_m = target_ft_ ? model::m_from_ft(*target_ft_) : in.depth_m;  // no target yet: no progress verdict
   return in;
 }
 

@@ -60,10 +60,19 @@ Reason Supervisor::autopilot_fault(double now_s, const SupervisorInputs& in, std
   const bool nan = non_finite_.update(now_s, !in.autopilot_finite);
   const bool saturated_held = saturation_.update(now_s, in.bow_saturated || in.stern_saturated);
   const bool pinned_held = pinned_.update(now_s, (in.at_projection_bound & p_.pinned_mask) != 0);
-  const bool no_progress = progress_.update(now_s, in.model_tracking_error_m);
+  // Progress is closing on the target, not keeping up with the reference model: with a plane at its stop
+  // the vehicle falls behind the model's rate and still closes on the target (a 9 m ascent in the 5x sea:
+  // 1.3 -> 2.0 m behind the model over 10 s with the bow at 30 deg, 0.6 m closer to the target).
+  if (in.target_depth_m != progress_target_m_) {
+    progress_.reset();
+    progress_target_m_ = in.target_depth_m;
+  }
+  const double target_error_m = in.depth_m - in.target_depth_m;
+  const bool no_progress = progress_.update(now_s, target_error_m);
   const bool saturated = saturation_fault_.update(now_s, saturated_held && no_progress);
   const bool pinned = pinned_fault_.update(now_s, pinned_held && no_progress);
   signals_.tracking_error_m = std::abs(in.model_tracking_error_m);
+  signals_.target_error_m = std::abs(target_error_m);
   signals_.error_then_m = progress_.error_then_m();
   signals_.no_progress = no_progress;
   signals_.saturated_held = saturated_held;
@@ -86,13 +95,13 @@ Reason Supervisor::autopilot_fault(double now_s, const SupervisorInputs& in, std
     return detail = buf, Reason::PredictionError;
   }
   if (saturated) {
-    std::snprintf(buf, sizeof buf, "plane at its limit for more than %.1f s, depth error %.2f m not shrinking (%.2f m %.0f s ago)",
-                  p_.saturation_hold_s, signals_.tracking_error_m, signals_.error_then_m, p_.progress_window_s);
+    std::snprintf(buf, sizeof buf, "plane at its limit for more than %.1f s, %.2f m from the target and not closing (%.2f m %.0f s ago)",
+                  p_.saturation_hold_s, signals_.target_error_m, signals_.error_then_m, p_.progress_window_s);
     return detail = buf, Reason::Saturation;
   }
   if (pinned) {
-    std::snprintf(buf, sizeof buf, "estimates at bounds (mask 0x%x) for %.1f s, depth error %.2f m not shrinking",
-                  in.at_projection_bound, p_.pinned_hold_s, signals_.tracking_error_m);
+    std::snprintf(buf, sizeof buf, "estimates at bounds (mask 0x%x) for %.1f s, %.2f m from the target and not closing",
+                  in.at_projection_bound, p_.pinned_hold_s, signals_.target_error_m);
     return detail = buf, Reason::EstimatePinned;
   }
   return Reason::None;

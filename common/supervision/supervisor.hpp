@@ -23,9 +23,9 @@ struct SupervisorParams {
   double prediction_error_hold_s = 2.0;
   unsigned pinned_mask = 60;            // which at_projection_bound bits count (default mu, sigma)
   double pinned_hold_s = 10.0;          // estimates at a bound this long, with no progress: a fault
-  // Loss of progress: |h - h_model| at least progress_floor_m and not smaller than progress_window_s ago.
-  // Saturation and pinned estimates count only together with it (hard manoeuvres saturate; sigma sits
-  // at its bound in normal operation).
+  // Loss of progress: |h - target| at least progress_floor_m and not smaller than progress_window_s ago
+  // (judged afresh from each new target). Saturation and pinned estimates count only together with it
+  // (hard manoeuvres saturate; sigma sits at its bound in normal operation).
   double progress_floor_m = 2.0;
   double progress_window_s = 10.0;
   double max_pitch_rad = model::rad_from_deg(20.0);  // operating limits
@@ -60,6 +60,7 @@ struct SupervisorInputs {
   unsigned at_projection_bound = 0;
   bool bow_saturated = false, stern_saturated = false;
   double model_tracking_error_m = 0.0;  // h - h_model (reference-model response)
+  double target_depth_m = 0.0;          // the mission's target: progress is closing on it
   double command_gap_rad = 0.0;         // max |u_autopilot - u_applied| of the same step, for the hand-back
   bool operator_resume = false;         // edge: a resume request arrived this cycle
 };
@@ -75,7 +76,8 @@ struct SupervisorDecision {
 // What the detectors saw in the last update (for logs and for measuring margins).
 struct SupervisorSignals {
   double tracking_error_m = 0.0;     // |h - h_model| now
-  double error_then_m = 0.0;         // |h - h_model| progress_window_s ago
+  double target_error_m = 0.0;       // |h - target| now
+  double error_then_m = 0.0;         // |h - target| progress_window_s ago
   bool no_progress = false;          // ProgressMonitor verdict
   bool saturated_held = false;       // a plane at its limit for saturation_hold_s
   bool pinned_held = false;          // masked estimates at a bound for pinned_hold_s
@@ -110,6 +112,7 @@ class Supervisor {
   HoldDetector saturation_fault_, pinned_fault_;  // held condition AND no progress, with the clear hold
   ThresholdDetector tracking_, prediction_;
   ProgressMonitor progress_;
+  double progress_target_m_ = 0.0;  // the target progress_ is judged against
   LowPass gap_filter_;
   SupervisorDecision decision_;
   SupervisorSignals signals_;

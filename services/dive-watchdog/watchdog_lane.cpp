@@ -261,6 +261,7 @@ sv::SupervisorInputs WatchdogLane::inputs(double awake_s, double since_last_stal
   if (last_status_) gap_.law(last_status_->step, {last_status_->bow_command_rad, last_status_->stern_command_rad});
   in.command_gap_rad = gap_.gap_rad();
   in.model_tracking_error_m = envelope_error_m_;
+  in.target_depth_m = target_ft_ ? *target_ft_ / node::kFtPerM : in.depth_m;  // no target yet: no progress verdict
   in.operator_resume = resume_requested_;
   return in;
 }

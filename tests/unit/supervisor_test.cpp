@@ -121,11 +121,11 @@ INSTANTIATE_TEST_SUITE_P(
         FaultCase{"non-finite", [](SupervisorInputs& i) { i.autopilot_finite = false; }, Reason::NonFinite, 0.02},
         FaultCase{"tracking", [](SupervisorInputs& i) { i.model_tracking_error_m = 3.5; }, Reason::TrackingError, 2.02},
         FaultCase{"prediction", [](SupervisorInputs& i) { i.prediction_error_norm = 0.1; }, Reason::PredictionError, 2.02},
-        // Saturation and pinned estimates are faults only with a loss of progress: 2.5 m off the
-        // reference model (above the 2 m progress floor, below the 3 m envelope) and not closing.
-        FaultCase{"saturation", [](SupervisorInputs& i) { i.bow_saturated = true; i.model_tracking_error_m = 2.5; },
+        // Saturation and pinned estimates are faults only with a loss of progress: 2.5 m from the
+        // target (above the 2 m progress floor) and not closing on it.
+        FaultCase{"saturation", [](SupervisorInputs& i) { i.bow_saturated = true; i.depth_m = 2.5; },
                   Reason::Saturation, 10.02},
-        FaultCase{"pinned", [](SupervisorInputs& i) { i.at_projection_bound = 4; i.model_tracking_error_m = -2.5; },
+        FaultCase{"pinned", [](SupervisorInputs& i) { i.at_projection_bound = 4; i.depth_m = 2.5; i.target_depth_m = 5.0; },
                   Reason::EstimatePinned, 10.02},
         FaultCase{"pitch limit", [](SupervisorInputs& i) { i.pitch_rad = 0.4; }, Reason::OperatingLimit, 0.52},
         FaultCase{"depth limit", [](SupervisorInputs& i) { i.depth_m = 301.0; }, Reason::OperatingLimit, 0.52},
@@ -246,38 +246,63 @@ TEST(Supervisor, HardManoeuvreInCalmWaterIsNotAFault) {
   // Measured in calm water (tests/failover/calm_matrix_test.py, docs/soak.md): a 90 ft step keeps the
   // bow at 30 deg for ~200 s with the vehicle at most 0.91 m behind the reference model and sigma at
   // its bound throughout. Inject worse: 1.5 m lag growing, bow saturated, mu and sigma pinned, 300 s.
+  // The vehicle closes on the 27.4 m (90 ft) target at the reference rate limit, 0.25 m/s.
   Supervisor s(params());
   double t = 0.0;
   SupervisorInputs in = healthy();
   in.bow_saturated = true;
   in.at_projection_bound = 4 | 16;
+  in.target_depth_m = 27.432;
   int changes = 0;
   for (; t < 300.0; t += 0.02) {
     in.model_tracking_error_m = -1.5 * std::min(1.0, t / 100.0);
+    in.depth_m = std::min(in.target_depth_m, 0.25 * t);
     changes += s.update(t, in).changed;
   }
   EXPECT_EQ(changes, 0);
   EXPECT_EQ(s.mode(), Mode::Nominal);
-  // Above the floor but closing (a vehicle catching up with the model) with the planes pinned.
-  Supervisor closing(params());
-  for (t = 0.0; t < 60.0; t += 0.02) {
-    in.model_tracking_error_m = 2.9 - 0.03 * t;
-    changes += closing.update(t, in).changed;
+}
+
+TEST(Supervisor, FallingBehindTheModelWhileClosingOnTheTargetIsNotAFault) {
+  // The paper's controlled 5x sea (Table 5), a 9.1 m ascent from 29.1 m as recorded in a sea-5x soak: the
+  // bow at 30 deg from the start, the vehicle rising at 0.06-0.09 m/s while the reference model climbs
+  // at 0.25 m/s, so the lag behind the model grew from 1.3 m to 2.0 m in 10 s. Closing on the target is
+  // progress, however far behind the model (which the 3 m tracking envelope bounds on its own).
+  Supervisor s(params());
+  double t = 0.0;
+  SupervisorInputs in = healthy();
+  in.depth_m = 29.144;
+  in.target_depth_m = 29.144;
+  run(s, t, 20.0, in);
+  in.target_depth_m = 20.0;
+  in.bow_saturated = true;
+  const double t0 = t;
+  int changes = 0;
+  for (; t < t0 + 60.0; t += 0.02) {
+    const double since_s = t - t0;
+    in.depth_m = 29.144 - 0.06 * since_s;
+    in.model_tracking_error_m = std::min(2.9, 1.3 + 0.07 * since_s);  // behind, inside the envelope
+    changes += s.update(t, in).changed;
   }
   EXPECT_EQ(changes, 0);
+  EXPECT_EQ(s.mode(), Mode::Nominal) << s.decision().detail;
+  EXPECT_FALSE(s.signals().no_progress);
 }
 
 TEST(Supervisor, SaturatedWithTheErrorGrowingTrips) {
-  // Loss of control: bow pinned, the vehicle falling behind the model at 5 cm/s from 2 m (a 10x-sea
-  // dive leaves the model by 1.8-9.2 m). It trips on saturation before the 3 m envelope would.
+  // Loss of control: bow pinned, the vehicle 2 m short of its target and drifting away from it at 5 cm/s
+  // (a 10x-sea dive leaves the model by 1.8-9.2 m). It trips on saturation before the 3 m envelope would.
   Supervisor s(params());
   double t = 0.0;
-  run(s, t, 20.0, healthy());
   SupervisorInputs in = healthy();
+  in.target_depth_m = 20.0;
+  in.depth_m = 18.0;
+  run(s, t, 20.0, in);
   in.bow_saturated = true;
   const double t0 = t;
   SupervisorDecision d;
   for (; t < t0 + 19.0 && s.mode() == Mode::Nominal; t += 0.02) {
+    in.depth_m = 18.0 - 0.05 * (t - t0);
     in.model_tracking_error_m = 2.0 + 0.05 * (t - t0);
     d = s.update(t, in);
   }
