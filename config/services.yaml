@@ -32,6 +32,8 @@ cli:
 security:                     # DDS Security (docs/security.md); --keystore/DIVE_KEYSTORE and --insecure/DIVE_INSECURE override
   keystore: ""                # keystore root made by tools/dive-keystore init DIR; relative = against the cwd; "" = none given
   insecure: false             # true runs WITHOUT DDS Security (anyone on the network can command the vehicle): never aboard
+  expiry_warning_s: 2592000   # 30 days: an identity this close to its certificate's end is a warning in the start-up log,
+                              # the healthcheck and divectl status (renew: tools/dive-keystore renew); 0..10 years
 wire:                         # what every receiver holds samples from the wire to (docs/wire-validation.md)
   max_clock_skew_s: 1.0       # a stamp this far ahead of the receiver's wall clock is refused: hosts need clocks
                               # synchronised (NTP) well within it; 0.001..60 s

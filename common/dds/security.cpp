@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <ctime>
 #include <cctype>
 #include <memory>
 #include <vector>
@@ -253,6 +254,14 @@ void set_security_properties(dds_qos_t* qos, const SecurityOptions& o) {
       {DDS_SEC_PROP_ACCESS_PERMISSIONS, file_uri(dir / kPermissions)},
   };
   for (const auto& [name, value] : props) dds_qset_prop(qos, name, value.c_str());
+}
+
+std::int64_t identity_not_after_unix_s(const SecurityOptions& o) {
+  const auto file = enclave_dir(o) / "cert.pem";
+  const auto cert = read_cert(file);
+  std::tm end{};
+  if (ASN1_TIME_to_tm(X509_get0_notAfter(cert.get()), &end) != 1) fail(file, "unreadable notAfter: " + openssl_reason());
+  return static_cast<std::int64_t>(timegm(&end));
 }
 
 }  // namespace dive::dds

@@ -7,6 +7,7 @@
 
 #include <dds/dds.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 
@@ -35,6 +36,10 @@ std::filesystem::path enclave_dir(const SecurityOptions& o);
 // S/MIME signed by permissions_ca.cert.pem; the permissions grant's subject_name is the
 // certificate's subject. Throws SecurityError on the first failure. Not for insecure options.
 void validate_enclave(const SecurityOptions& o);
+
+// The end of the enclave's identity certificate's validity (notAfter), in seconds since the Unix epoch.
+// Throws SecurityError when the certificate cannot be read.
+[[nodiscard]] std::int64_t identity_not_after_unix_s(const SecurityOptions& o);
 
 // Sets the dds.sec.* properties (plugins and the enclave's files) on `qos`. Does not validate.
 void set_security_properties(dds_qos_t* qos, const SecurityOptions& o);

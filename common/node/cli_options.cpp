@@ -1,5 +1,6 @@
 #include "node/cli_options.hpp"
 
+#include <ctime>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -99,7 +100,20 @@ void apply_logging(const CommonOptions& o) {
 Heartbeat make_heartbeat(const CommonOptions& o) {
   if (!o.heartbeat_file.empty())
     spdlog::info("heartbeat: {} at most every {} ms", o.heartbeat_file, o.heartbeat_interval_ms);
-  return Heartbeat(o.heartbeat_file, std::chrono::milliseconds(o.heartbeat_interval_ms));
+  Heartbeat beat(o.heartbeat_file, std::chrono::milliseconds(o.heartbeat_interval_ms));
+  if (beat.enabled()) beat.set_security_line(format_security_line(security_identity(o)));
+  return beat;
+}
+
+SecurityIdentity security_identity(const CommonOptions& o) {
+  constexpr double kSecondsPerDay = 86400.0;
+  SecurityIdentity id;
+  id.insecure = o.insecure.value_or(false);
+  if (id.insecure) return id;
+  id.enclave = o.enclave;
+  id.not_after_unix_s = dds::identity_not_after_unix_s({o.keystore.value_or(""), o.enclave, false});
+  id.warning_days = load_security_params(o.config_dir).expiry_warning_s / kSecondsPerDay;
+  return id;
 }
 
 dds::SecurityOptions security_options(const CommonOptions& o, const std::string& default_enclave) {
@@ -134,6 +148,9 @@ int check_security(CommonOptions& o, const std::string& default_enclave, const s
     o.insecure = s.insecure;
     o.keystore = s.keystore_dir;
     o.enclave = s.enclave;
+    const auto expiry = judge_expiry(security_identity(o), std::time(nullptr));
+    if (expiry.warning) spdlog::warn("{}: {}", program, expiry.text);
+    else if (!s.insecure) spdlog::info("{}: {}", program, expiry.text);
     return 0;
   } catch (const config::ConfigError& e) {  // dds::SecurityError, or a bad services.yaml 'security' key
     std::cerr << program << ": " << e.what() << '\n';

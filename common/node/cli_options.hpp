@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "dds/participant.hpp"
+#include "node/credential_expiry.hpp"
 #include "node/heartbeat.hpp"
 
 namespace dive::node {
@@ -63,6 +64,8 @@ dds::SecurityOptions security_options(const CommonOptions& o, const std::string&
 // further look-ups. Returns 0 when fine. Use as:
 //   if (const int rc = dive::node::check_security(common, "plant", "dive-plant")) return rc;
 int check_security(CommonOptions& o, const std::string& default_enclave, const std::string& program);
+// What a program that passed check_security runs as: its identity and when it expires, or insecure.
+SecurityIdentity security_identity(const CommonOptions& o);
 
 // A participant on o.domain with security_options(o, o.enclave): secure unless o says insecure.
 dds::Participant make_participant(const CommonOptions& o);

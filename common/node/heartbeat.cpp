@@ -1,5 +1,7 @@
 #include "node/heartbeat.hpp"
 
+#include "node/credential_expiry.hpp"
+
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
@@ -54,7 +56,7 @@ bool Heartbeat::beat(Clock::time_point now, std::int64_t wall_ns) {
   if (!enabled() || !heartbeat_due(last_, now, min_interval_)) return false;
   // A failed attempt also waits min_interval: retrying a full disk 50 times a second helps nobody.
   last_ = now;
-  const std::string error = write_atomically(path_, format_heartbeat(wall_ns, static_cast<long>(::getpid()), beats_ + 1));
+  const std::string error = write_atomically(path_, format_heartbeat(wall_ns, static_cast<long>(::getpid()), beats_ + 1, security_line_));
   if (!error.empty()) {
     if (++failures_ == 1 || failures_ % 100 == 0)
       spdlog::warn("heartbeat: cannot write {} ({} failures so far): the service will look unhealthy", error,
@@ -71,9 +73,10 @@ bool heartbeat_due(std::optional<Heartbeat::Clock::time_point> last, Heartbeat::
   return !last || now < *last || now - *last >= min_interval;
 }
 
-std::string format_heartbeat(std::int64_t wall_ns, long pid, std::uint64_t beats) {
+std::string format_heartbeat(std::int64_t wall_ns, long pid, std::uint64_t beats, std::string_view security_line) {
   std::ostringstream o;
   o << kMagic << wall_ns << ' ' << pid << ' ' << beats << '\n';
+  if (!security_line.empty()) o << security_line << '\n';
   return o.str();
 }
 
@@ -101,7 +104,15 @@ HeartbeatCheck check_heartbeat_content(std::string_view content, double max_age_
     return {false, buf};
   }
   std::snprintf(buf, sizeof buf, "fresh: last beat %.3f s ago", age_s < 0 ? 0.0 : age_s);
-  return {true, buf};
+  HeartbeatCheck r{true, buf};
+  if (const auto newline = content.find('\n'); newline != std::string_view::npos) {
+    if (const auto id = parse_security_line(content.substr(newline + 1))) {
+      const auto expiry = judge_expiry(*id, now_wall_ns / 1'000'000'000);
+      r.message += "; " + expiry.text;
+      r.healthy = !expiry.expired;
+    }
+  }
+  return r;
 }
 
 HeartbeatCheck check_heartbeat_file(const std::string& path, double max_age_s, std::int64_t now_wall_ns) {

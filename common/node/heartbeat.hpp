@@ -7,7 +7,8 @@
 //   while (...) { ...; if (published) hb.beat(); }
 //   $ dive-health /tmp/dive-heartbeat --max-age-s 2     # exit 0 fresh, 1 stale/missing/garbled
 //
-// File content: one line "dive-heartbeat <wall_ns> <pid> <beats>\n", written to "<path>.tmp" and
+// File content: one line "dive-heartbeat <wall_ns> <pid> <beats>\n", then the program's security line
+// (node/credential_expiry.hpp: its identity and when it expires, or "insecure"), written to "<path>.tmp" and
 // renamed over <path> (atomic on POSIX), so the checker never reads a half-written file. The checker
 // judges age by the stamp inside, not the mtime, so coarse-mtime filesystems do not matter.
 #include <chrono>
@@ -34,9 +35,12 @@ class Heartbeat {
   [[nodiscard]] std::uint64_t beats() const noexcept { return beats_; }
   [[nodiscard]] std::uint64_t failures() const noexcept { return failures_; }
   [[nodiscard]] const std::string& path() const noexcept { return path_; }
+  // What the program runs as (format_security_line), written with every beat for the healthcheck.
+  void set_security_line(std::string line) { security_line_ = std::move(line); }
 
  private:
   std::string path_;
+  std::string security_line_;
   Clock::duration min_interval_;
   std::optional<Clock::time_point> last_;
   std::uint64_t beats_ = 0, failures_ = 0;
@@ -45,7 +49,8 @@ class Heartbeat {
 // Pure parts, shared by Heartbeat, the dive-health checker and the unit test.
 [[nodiscard]] bool heartbeat_due(std::optional<Heartbeat::Clock::time_point> last, Heartbeat::Clock::time_point now,
                                  Heartbeat::Clock::duration min_interval) noexcept;
-[[nodiscard]] std::string format_heartbeat(std::int64_t wall_ns, long pid, std::uint64_t beats);
+[[nodiscard]] std::string format_heartbeat(std::int64_t wall_ns, long pid, std::uint64_t beats,
+                                           std::string_view security_line = {});
 // The wall-clock stamp in a heartbeat file's content; nullopt if it is not one.
 [[nodiscard]] std::optional<std::int64_t> parse_heartbeat(std::string_view content) noexcept;
 
@@ -54,7 +59,9 @@ struct HeartbeatCheck {
   std::string message;  // why (age, or what is wrong with the file)
 };
 // Fresh when the stamp is at most max_age_s before now_wall_ns (and not more than max_age_s in the
-// future: a clock step must not make a dead service look healthy forever).
+// future: a clock step must not make a dead service look healthy forever). The security line, when
+// there, adds the identity's expiry (a warning within its warning days) or INSECURE to the message; an
+// expired identity is unhealthy.
 [[nodiscard]] HeartbeatCheck check_heartbeat_content(std::string_view content, double max_age_s,
                                                      std::int64_t now_wall_ns);
 [[nodiscard]] HeartbeatCheck check_heartbeat_file(const std::string& path, double max_age_s, std::int64_t now_wall_ns);

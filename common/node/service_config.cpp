@@ -140,6 +140,7 @@ void read_security(config::ParamReader& root, SecurityParams& s) {
   auto sec = root.child("security");
   sec.text("keystore", s.keystore);
   sec.boolean("insecure", s.insecure);
+  sec.number("expiry_warning_s", s.expiry_warning_s, 0.0, 10.0 * 365.0 * 86400.0, "s");
   sec.reject_unknown();
 }
 

@@ -75,6 +75,7 @@ struct RecorderWaitParams {
 struct SecurityParams {
   std::string keystore;   // keystore root; relative = against the current directory; empty = none
   bool insecure = false;  // true runs without DDS Security (logged loudly); never in a real vehicle
+  double expiry_warning_s = 30.0 * 86400.0;  // an identity this close to its end is reported as a warning
 };
 
 // services.yaml 'realtime': what --realtime / DIVE_REALTIME does for each service (node/realtime.hpp).

@@ -1,5 +1,6 @@
 // divectl status (one snapshot of every status topic) and divectl resume (the operator's acknowledgement).
 #include <chrono>
+#include <ctime>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -8,6 +9,7 @@
 #include "commands.hpp"
 #include "dds/strings.hpp"
 #include "dds/writer.hpp"
+#include "node/credential_expiry.hpp"
 #include "node/wire.hpp"
 #include "output.hpp"
 #include "session.hpp"
@@ -57,6 +59,18 @@ std::optional<T> newest_of_vehicle(const dds::Reader<T>& reader, const std::stri
 
 constexpr std::chrono::milliseconds kLiveWait{2000};
 
+// What this divectl runs as, and how long its certificate has left (node/credential_expiry.hpp).
+nlohmann::json identity_json(const node::SecurityIdentity& id) {
+  const auto expiry = node::judge_expiry(id, std::time(nullptr));
+  if (id.insecure) return {{"insecure", true}, {"text", expiry.text}};
+  return {{"insecure", false},
+          {"enclave", id.enclave},
+          {"expires", node::utc_iso8601(id.not_after_unix_s)},
+          {"days_left", expiry.days_left},
+          {"warning", expiry.warning},
+          {"text", expiry.text}};
+}
+
 }  // namespace
 
 int status_command(const node::CommonOptions& o, bool json) {
@@ -88,6 +102,7 @@ int status_command(const node::CommonOptions& o, bool json) {
                               kHistoryFirst, kHistoryQuiet, kHistoryCap)
                         : std::nullopt;
   j["plant_status"] = ps ? plant_status_json(*ps, dds::wall_clock_ns()) : nlohmann::json(nullptr);  // taken after `now`
+  j["identity"] = identity_json(node::security_identity(o));
   if (json) std::cout << j.dump() << '\n';
   else std::cout << j.dump(2) << '\n';
   return ap ? kOk : kNoAutopilot;

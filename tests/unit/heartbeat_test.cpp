@@ -1,6 +1,8 @@
 // Heartbeat (common/node/heartbeat.hpp): rate limiting, file format, and the checker's verdicts.
 #include "node/heartbeat.hpp"
 
+#include "node/credential_expiry.hpp"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -97,6 +99,67 @@ TEST_F(HeartbeatFile, MissingFileIsUnhealthyAndNamed) {
   const auto r = check_heartbeat_file((dir_ / "absent").string(), 2.0, kNow);
   EXPECT_FALSE(r.healthy);
   EXPECT_NE(r.message.find("absent"), std::string::npos) << r.message;
+}
+
+// An identity's remaining validity, as the healthcheck and divectl status report it (30-day warning).
+constexpr std::int64_t kNowUnixS = 1'798'000'000;
+constexpr std::int64_t kDayS = 86'400;
+
+SecurityIdentity identity_ending_in(double days) {
+  SecurityIdentity id;
+  id.enclave = "plant";
+  id.not_after_unix_s = kNowUnixS + static_cast<std::int64_t>(days * kDayS);
+  id.warning_days = 30.0;
+  return id;
+}
+
+TEST(CredentialExpiry, WarnsWithinTheWarningDaysAndNotBefore) {
+  const auto year = judge_expiry(identity_ending_in(365), kNowUnixS);
+  EXPECT_FALSE(year.warning);
+  EXPECT_FALSE(year.expired);
+  EXPECT_DOUBLE_EQ(year.days_left, 365.0);
+  EXPECT_FALSE(judge_expiry(identity_ending_in(30.5), kNowUnixS).warning);
+  const auto soon = judge_expiry(identity_ending_in(10), kNowUnixS);
+  EXPECT_TRUE(soon.warning);
+  EXPECT_NE(soon.text.find("WARNING: identity plant expires"), std::string::npos) << soon.text;
+  EXPECT_NE(soon.text.find("in 10.0 days"), std::string::npos) << soon.text;
+  const auto gone = judge_expiry(identity_ending_in(-2), kNowUnixS);
+  EXPECT_TRUE(gone.expired);
+  EXPECT_FALSE(gone.warning);
+  EXPECT_NE(gone.text.find("EXPIRED"), std::string::npos) << gone.text;
+}
+
+TEST(CredentialExpiry, SecurityLineRoundTripsAndRejectsGarbage) {
+  const auto id = identity_ending_in(10);
+  const auto back = parse_security_line(format_security_line(id) + "\n");
+  ASSERT_TRUE(back);
+  EXPECT_EQ(back->enclave, "plant");
+  EXPECT_EQ(back->not_after_unix_s, id.not_after_unix_s);
+  EXPECT_DOUBLE_EQ(back->warning_days, 30.0);
+  SecurityIdentity insecure;
+  insecure.insecure = true;
+  ASSERT_TRUE(parse_security_line(format_security_line(insecure)));
+  EXPECT_TRUE(parse_security_line(format_security_line(insecure))->insecure);
+  EXPECT_FALSE(parse_security_line("identity plant"));
+  EXPECT_FALSE(parse_security_line("identity plant 12 30 extra"));
+  EXPECT_FALSE(parse_security_line("secure"));
+}
+
+TEST(CredentialExpiry, HealthcheckShowsTheWarningAndFailsAnExpiredIdentity) {
+  const std::int64_t now_ns = kNowUnixS * 1'000'000'000;
+  const auto warned = check_heartbeat_content(format_heartbeat(now_ns, 1, 1, format_security_line(identity_ending_in(10))),
+                                              2.0, now_ns);
+  EXPECT_TRUE(warned.healthy) << warned.message;
+  EXPECT_NE(warned.message.find("WARNING: identity plant expires"), std::string::npos) << warned.message;
+  const auto expired = check_heartbeat_content(format_heartbeat(now_ns, 1, 1, format_security_line(identity_ending_in(-1))),
+                                               2.0, now_ns);
+  EXPECT_FALSE(expired.healthy) << expired.message;
+  EXPECT_NE(expired.message.find("EXPIRED: identity plant"), std::string::npos) << expired.message;
+  SecurityIdentity insecure;
+  insecure.insecure = true;
+  const auto open = check_heartbeat_content(format_heartbeat(now_ns, 1, 1, format_security_line(insecure)), 2.0, now_ns);
+  EXPECT_TRUE(open.healthy);
+  EXPECT_NE(open.message.find("INSECURE"), std::string::npos) << open.message;
 }
 
 }  // namespace
