@@ -33,10 +33,14 @@
 # ownership: for that the watchdog writes with "command_override" (strength 30), and unregisters
 # that instance (Writer::unregister_instance) to hand control back after an operator resume.
 #
-# The plant obeys only command writers whose offered strength is one of the "command" and
-# "command_*" profiles' strengths below (today 20, 10, 30; node::command_writer_strengths): a writer
-# offering any other strength, e.g. a script at 1000, is refused and counted (PlantStatus
-# commands_foreign, foreign_command_writers). Adding a command writer means adding a command_* profile.
+# Priority is bound to identity, not to the strength a writer offers: the watchdog writes in the
+# partition "watchdog", which only its grant may write (tools/dive-keystore; Cyclone checks a writer's
+# partitions against its grant locally and at every remote reader). The plant reads that partition and the
+# default one (the autopilot's) with a reader each, and applies the watchdog's override over anything, the
+# autopilot over the standby backup while its commands keep coming, and the standby backup otherwise. On
+# each reader it obeys only the strengths of its profiles (default partition: "command", 20; watchdog:
+# "command_backup" 10 and "command_override" 30): any other writer, e.g. the autopilot's identity claiming
+# 30 or a script at 1000, is refused and counted (PlantStatus commands_foreign, foreign_command_writers).
 #
 # Transient-local data lives in the writer (Cyclone has no durability service for this): a late
 # joiner gets the last reference or event only while the process that wrote it is running.
@@ -92,10 +96,17 @@ profiles:
   command_backup:              # watchdog's backup controller: takes over when "command" goes quiet
     base: command
     strength: 10
+    partitions: [watchdog]     # only the watchdog's grant may write it (tools/dive-keystore): the plant
+                               # applies standby, override and safe planes from this partition alone
 
   command_override:            # watchdog forcing BACKUP/SAFE over a live but diverging autopilot
     base: command
     strength: 30
+    partitions: [watchdog]
+
+  command_observer:            # readers of every command (recorder, divectl): the autopilot's and the watchdog's
+    base: command
+    partitions: ["", watchdog]
 
   reference:                   # CLI -> autopilot (depth requests)
     reliability: reliable

@@ -23,10 +23,12 @@ detectors:
   prediction_error_hold_s: 2.0
   pinned_mask: 60               # at-bound bits that count: mu1 mu2 sigma1 sigma2 (omega sits at 1e-4 at rest)
   pinned_hold_s: 10.0           # estimates at their bounds this long AND no progress is a fault
-  # No progress: |h - h_model| >= progress_floor_m and not smaller than progress_window_s ago. Saturation
-  # alone is normal (paper Table 2 flies 50-90 ft with the bow at 30 deg) and sigma sits at its bound
-  # through a whole 24 h soak, so neither is a fault while the vehicle closes on the reference model.
-  progress_floor_m: 2.0         # calm max 1.55 m (29 % margin); 10x dives 1.5-9.2 m; 1.0 tripped a calm 150 m step
+  # No progress: |h - target| >= progress_floor_m and not smaller than progress_window_s ago, judged afresh
+  # from each new target. Saturation alone is normal (paper Table 2 flies 50-90 ft with the bow at 30 deg)
+  # and sigma sits at its bound through a whole 24 h soak, so neither is a fault while the vehicle closes
+  # on its target. Measured against the reference model instead, the paper's controlled 5x sea tripped it:
+  # with the bow at 30 deg a 9 m ascent fell 1.3 -> 2.0 m behind the model while closing on the target.
+  progress_floor_m: 2.0         # a vehicle this close to its target is holding, not stuck (5x holds within 0.3 m)
   progress_window_s: 10.0       # = the holds: "not shrinking" over the time a plane or estimate has been pinned
   clear_hold_s: 1.0             # a detector must stay clear this long before it counts as clear
 operating_limits:

@@ -127,6 +127,18 @@ void ParamReader::text(const std::string& key, std::string& value, const std::ve
   value = v;
 }
 
+void ParamReader::text_list(const std::string& key, std::vector<std::string>& value) {
+  const YAML::Node* n = find(key);
+  if (!n) return;
+  if (!n->IsSequence()) fail(key, "expected a list of strings", "[\"a\", \"b\"]");
+  std::vector<std::string> items;
+  for (const auto& item : *n) {
+    if (!item.IsScalar()) fail(key, "expected a list of strings, got a nested list or mapping", "[\"a\", \"b\"]");
+    items.push_back(item.Scalar());
+  }
+  value = std::move(items);
+}
+
 ParamReader ParamReader::child(const std::string& key) {
   declared_.insert(key);
   YAML::Node sub;

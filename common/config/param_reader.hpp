@@ -29,6 +29,8 @@ class ParamReader {
   void boolean(const std::string& key, bool& value);
   // `allowed` in the order the message lists them; empty = any string.
   void text(const std::string& key, std::string& value, const std::vector<std::string>& allowed = {});
+  // A list of strings (absent or null keeps the default).
+  void text_list(const std::string& key, std::vector<std::string>& value);
   // A nested mapping (absent = empty, all defaults).
   ParamReader child(const std::string& key);
   // Marks a key the caller reads itself (e.g. a list), so reject_unknown() accepts it.

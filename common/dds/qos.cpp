@@ -1,5 +1,7 @@
 #include "dds/qos.hpp"
 
+#include <vector>
+
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -81,6 +83,14 @@ QosPtr make_qos(const QosProfile& p) {
                      p.ownership == Ownership::Exclusive ? DDS_OWNERSHIP_EXCLUSIVE : DDS_OWNERSHIP_SHARED);
   dds_qset_ownership_strength(qos.get(), p.ownership_strength);
   return qos;
+}
+
+void set_partitions(dds_qos_t* qos, const QosProfile& profile) {
+  if (profile.partitions.empty()) return;
+  std::vector<const char*> names;
+  names.reserve(profile.partitions.size());
+  for (const auto& name : profile.partitions) names.push_back(name.c_str());
+  dds_qset_partition(qos, static_cast<uint32_t>(names.size()), names.data());
 }
 
 }  // namespace dive::dds

@@ -8,6 +8,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace dive::dds {
 
@@ -40,6 +41,10 @@ struct QosProfile {
   double lease_s = 0.0;             // liveliness lease; 0 = infinite
   Ownership ownership = Ownership::Shared;
   std::int32_t ownership_strength = 0;
+  // Readers and writers only (a topic has none); empty = the default partition. A grant in the
+  // permissions can pin a partition to one identity (tools/dive-keystore), so a reader of that
+  // partition hears only writers holding that identity.
+  std::vector<std::string> partitions;
 
   // False with a message naming the field and its allowed range when a value is out of range.
   [[nodiscard]] bool validate(std::string& error) const;
@@ -54,6 +59,9 @@ using QosPtr = std::unique_ptr<dds_qos_t, QosDeleter>;
 
 // Builds the Cyclone QoS for `profile`; throws std::invalid_argument if it does not validate.
 QosPtr make_qos(const QosProfile& profile);
+
+// Puts a reader's or writer's QoS in the profile's partitions (none: the default partition stays).
+void set_partitions(dds_qos_t* qos, const QosProfile& profile);
 
 // Seconds as a DDS duration; 0 means infinite for deadline and lease.
 dds_duration_t seconds_or_infinite(double seconds);

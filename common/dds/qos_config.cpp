@@ -70,6 +70,11 @@ void read_profile_keys(ParamReader& r, QosProfile& p) {
   r.number("lease_s", p.lease_s, 0.0, kDurationMaxS, duration_unit);
   enumerated(r, "ownership", p.ownership, kOwnership);
   integer32(r, "strength", p.ownership_strength, 0, std::numeric_limits<std::int32_t>::max());
+  r.text_list("partitions", p.partitions);
+  for (const auto& name : p.partitions)
+    if (name.find_first_of("*?[]\\") != std::string::npos)
+      r.fail("partitions", "'" + name + "' is a pattern: a reader of it would hear partitions no grant pins",
+             "plain names, \"\" for the default partition");
   r.reject_unknown();
 }
 

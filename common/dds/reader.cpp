@@ -11,6 +11,7 @@ namespace {
 dds_entity_t create_reader(const Participant& participant, dds_entity_t topic, const std::string& name,
                            const QosProfile& profile) {
   const QosPtr qos = make_qos(profile);
+  set_partitions(qos.get(), profile);
   return check(dds_create_reader(participant.handle(), topic, qos.get(), nullptr),
                "dds_create_reader", name);
 }

@@ -11,6 +11,7 @@ namespace {
 dds_entity_t create_writer(const Participant& participant, dds_entity_t topic, const std::string& name,
                            const QosProfile& profile) {
   const QosPtr qos = make_qos(profile);
+  set_partitions(qos.get(), profile);
   if (profile.history == History::KeepLast && profile.writer_history_depth > 0) {
     dds_qset_history(qos.get(), DDS_HISTORY_KEEP_LAST, profile.writer_history_depth);
   }

@@ -86,6 +86,43 @@ class CommandSourceTracker {
   std::uint64_t changes_ = 0;
 };
 
+// Who wrote a command: a writer strength in the partition whose grant pins it (config/qos.yaml).
+enum class CommandRole { Autopilot, Standby, Override };
+
+// Realtime and plain lockstep: which arriving command drives the planes. Each role is a writer strength
+// AND the partition its grant pins (config/qos.yaml): the watchdog's override outranks everything while it
+// keeps coming, the autopilot outranks the watchdog's standby backup while its commands keep coming, and
+// the standby drives otherwise. "Keeps coming" is within the command writers' liveliness lease, so a
+// silent autopilot hands over exactly as its exclusive ownership would, while a writer the plant refuses
+// (an identity claiming another's strength) never keeps the autopilot's rank alive: its samples are not
+// offered here. Pure: the time is passed in.
+class CommandRanking {
+ public:
+  using Role = CommandRole;
+  explicit CommandRanking(double lease_s) : lease_s_(lease_s) {}
+
+  // A valid command of `role` arrived at now_s; true when it drives the planes.
+  bool offer(Role role, double now_s) {
+    switch (role) {
+      case Role::Override:
+        override_until_s_ = now_s + lease_s_;
+        return true;
+      case Role::Standby:
+        override_until_s_ = kNever;  // the watchdog's own exclusive ownership: its override was released
+        return !(now_s < autopilot_until_s_);
+      case Role::Autopilot:
+        autopilot_until_s_ = now_s + lease_s_;
+        return !(now_s < override_until_s_);
+    }
+    return false;
+  }
+
+ private:
+  static constexpr double kNever = -1e300;
+  double lease_s_;
+  double autopilot_until_s_ = kNever, override_until_s_ = kNever;
+};
+
 // Sequenced lockstep: every command writer is matched with shared ownership, so the plant sees the
 // answers of all of them, and picks per step by role (the writer's configured strength), not by arrival:
 // - the watchdog answers every state: on its override writer when it holds the planes (BACKUP, SAFE),
@@ -98,7 +135,7 @@ class CommandSourceTracker {
 template <typename Planes>
 class StepArbiter {
  public:
-  enum class Role { Autopilot, Standby, Override };
+  using Role = CommandRole;
   struct Offer {
     Planes planes;
     std::string source;

@@ -13,8 +13,7 @@ pass:
   max_settled_error_m: 0.58    # 200 s after each command, waves included; worst 0.2907 m (the CI hour)
   max_pitch_deg: 2.0           # worst 1.0415 deg (the CI hour)
   final_mode: NOMINAL
-  # One SATURATION take-over an hour at seed 55 (11 s of BACKUP, the stern plane at its stop); none in
-  # 20 seeds x 600 s.
-  max_fallbacks: 2
-  max_backup_fraction: 0.0062
+  # The paper controls this sea: no take-over.
+  max_fallbacks: 0
+  max_backup_fraction: 0.0
   max_lost_samples: 0

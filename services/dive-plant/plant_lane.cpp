@@ -23,7 +23,7 @@ model::WorldParams lane_world(model::WorldParams fleet_world, std::size_t lane_i
 }
 
 PlantLane::PlantLane(std::string vehicle_id, std::string log_prefix, const model::WorldParams& world,
-                     const node::PlantServiceParams& svc, double speed_ftps, bool sequenced)
+                     const node::PlantServiceParams& svc, double speed_ftps, double command_lease_s, bool sequenced)
     : vehicle_id_(std::move(vehicle_id)),
       log_prefix_(std::move(log_prefix)),
       dt_s_(1.0 / svc.rate_hz),
@@ -33,6 +33,7 @@ PlantLane::PlantLane(std::string vehicle_id, std::string log_prefix, const model
       command_(safe_),
       lockstep_(svc.mode == "lockstep"),
       sequenced_(lockstep_ && sequenced),
+      ranking_(command_lease_s),
       timeout_(svc.command_timeout_s),
       status_period_(std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(svc.status_period_s))) {
   dds::set_string(out_.vehicle_id, vehicle_id_);
@@ -80,15 +81,15 @@ bool PlantLane::state_written(const dds::WriteStatus& written, const std::string
 }
 
 void PlantLane::command_foreign(const dive_HydroplaneCommand& c, std::uint64_t writer_handle,
-                                const std::optional<std::int32_t>& strength, bool first_sample,
-                                std::uint64_t refused_writers) {
+                                const std::optional<std::int32_t>& strength, const char* partition,
+                                bool first_sample, std::uint64_t refused_writers) {
   ++foreign_;
   status_.commands_foreign = foreign_;
   status_.foreign_command_writers = refused_writers;
   if (first_sample || foreign_ % 1000 == 0)
-    spdlog::warn("{}refused command from writer {:#x} with ownership strength {} (not a configured one; "
-                 "claims source '{}'), {} refused so far",
-                 log_prefix_, writer_handle, strength ? std::to_string(*strength) : "unknown",
+    spdlog::warn("{}refused command from writer {:#x} in the {} partition with ownership strength {} (not one "
+                 "that partition's identity writes with; claims source '{}'), {} refused so far",
+                 log_prefix_, writer_handle, partition, strength ? std::to_string(*strength) : "unknown",
                  node::sanitized(c.source_id), foreign_);
 }
 
@@ -104,13 +105,19 @@ void PlantLane::command_invalid(const dive_HydroplaneCommand& c, const std::stri
     spdlog::warn("{}rejected command (seq {}): {}, {} so far", log_prefix_, c.seq, why, rejected_);
 }
 
-bool PlantLane::apply_command(const dive_HydroplaneCommand& c, double monotonic_s, std::int64_t stamp_ns) {
+bool PlantLane::apply_command(const dive_HydroplaneCommand& c, Arbiter::Role role, double monotonic_s,
+                              std::int64_t stamp_ns) {
   // Lockstep: the planes of a step are the first answer to that step's state. A late answer to an older
   // state, a second answer to this one (two writers around a take-over) or a writer's held rewrite
   // would otherwise set the planes the awaited step is integrated with, depending on which sample
   // happened to arrive last (docs/determinism.md, mechanism 6).
   if (lockstep_ && (c.step != lockstep_gate_.awaited_step() || lockstep_gate_.answered())) {
+    if (role == Arbiter::Role::Autopilot) (void)ranking_.offer(role, monotonic_s);  // still alive and answering
     ++not_awaited_;
+    return false;
+  }
+  if (!ranking_.offer(role, monotonic_s)) {
+    ++outranked_;
     return false;
   }
   command_ = {c.bow_rad, c.stern_rad};

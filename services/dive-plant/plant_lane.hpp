@@ -42,8 +42,10 @@ class PlantLane {
 
   // `sequenced`: lockstep with the command writers matched in shared ownership (node::sequenced_lockstep):
   // the planes of a step are chosen by offer_command's roles, not by apply_command's arrival order.
+  // `command_lease_s`: the command writers' liveliness lease (qos.yaml command.lease_s), how long a
+  // silent writer keeps its rank (node::CommandRanking).
   PlantLane(std::string vehicle_id, std::string log_prefix, const model::WorldParams& world,
-            const node::PlantServiceParams& svc, double speed_ftps, bool sequenced = false);
+            const node::PlantServiceParams& svc, double speed_ftps, double command_lease_s, bool sequenced = false);
 
   [[nodiscard]] const std::string& vehicle_id() const { return vehicle_id_; }
   [[nodiscard]] std::uint64_t steps() const { return world_.steps(); }
@@ -63,14 +65,16 @@ class PlantLane {
 
   // Commands, already dispatched to this vehicle by vehicle_id. Refused by the writer gate:
   void command_foreign(const dive_HydroplaneCommand& c, std::uint64_t writer_handle,
-                       const std::optional<std::int32_t>& strength, bool first_sample, std::uint64_t refused_writers);
+                       const std::optional<std::int32_t>& strength, const char* partition, bool first_sample,
+                       std::uint64_t refused_writers);
   // Not finite or not valid: counted and logged (rate-limited), never applied.
   void command_nonfinite(const dive_HydroplaneCommand& c);
   void command_invalid(const dive_HydroplaneCommand& c, const std::string& why);
   // A valid command from an allowed writer: it drives the planes (in lockstep only the first answer to
   // the awaited step does; the others are counted, not applied). Returns true when the source changed
   // (the caller then publishes the status at once: take-over latency is measured from its stamp).
-  bool apply_command(const dive_HydroplaneCommand& c, double monotonic_s, std::int64_t stamp_ns);
+  // A command outranked by another role's (node::CommandRanking) is counted, not applied.
+  bool apply_command(const dive_HydroplaneCommand& c, Arbiter::Role role, double monotonic_s, std::int64_t stamp_ns);
   // Sequenced lockstep: an answer from a writer of `role`; the step's planes once the arbiter decided
   // (node::StepArbiter). Returns true when the source changed, as apply_command.
   bool offer_command(const dive_HydroplaneCommand& c, Arbiter::Role role, double monotonic_s, std::int64_t stamp_ns);
@@ -103,6 +107,7 @@ class PlantLane {
   model::PlaneAngles safe_, command_;
   bool lockstep_, sequenced_;
   Arbiter arbiter_;
+  node::CommandRanking ranking_;
   bool seen_watchdog_ = false;
   node::LockstepGate lockstep_gate_;
   node::CommandTimeout timeout_;
@@ -115,6 +120,7 @@ class PlantLane {
   dive_PlantStatus status_{};
   std::uint64_t write_timeouts_ = 0, write_errors_ = 0, states_published_ = 0;
   std::uint64_t rejected_ = 0, applied_ = 0, foreign_ = 0;
+  std::uint64_t outranked_ = 0;    // valid commands another role's outranked (a standby behind a live autopilot)
   std::uint64_t not_awaited_ = 0;  // lockstep: valid commands for another step, or a second answer (not applied)
   std::uint64_t statuses_published_ = 0, status_write_failures_ = 0;
 };

@@ -14,13 +14,15 @@ namespace dive::plant {
 namespace {
 
 std::vector<PlantLane> make_lanes(const node::CommonOptions& common, const model::WorldParams& world,
-                                  const node::PlantServiceParams& svc, double speed_ftps, bool sequenced) {
+                                  const node::PlantServiceParams& svc, double speed_ftps, double command_lease_s,
+                                  bool sequenced) {
   const bool fleet = common.vehicle_ids.size() > 1;
   std::vector<PlantLane> lanes;
   lanes.reserve(common.vehicle_ids.size());
   for (std::size_t i = 0; i < common.vehicle_ids.size(); ++i) {
     const auto& id = common.vehicle_ids[i];
-    lanes.emplace_back(id, fleet ? "[" + id + "] " : std::string{}, lane_world(world, i), svc, speed_ftps, sequenced);
+    lanes.emplace_back(id, fleet ? "[" + id + "] " : std::string{}, lane_world(world, i), svc, speed_ftps,
+                       command_lease_s, sequenced);
   }
   return lanes;
 }
@@ -49,7 +51,8 @@ PlantNode::PlantNode(const node::CommonOptions& common, const sim::SimConfig& si
       lockstep_(svc.mode == "lockstep"),
       qos_(dds::load_qos_profiles(common.config_dir + "/qos.yaml")),
       sequenced_(lockstep_ && node::sequenced_lockstep(qos_)),
-      lanes_(make_lanes(common, world_params(sim_cfg, svc, environment), svc, sim_cfg.plant.speed_ftps, sequenced_)),
+      lanes_(make_lanes(common, world_params(sim_cfg, svc, environment), svc, sim_cfg.plant.speed_ftps,
+                        qos_.at("command").lease_s, sequenced_)),
       lane_index_(index_lanes(lanes_)),
       link_(node::make_participant(common), qos_),
       status_topic_(dds::make_topic<dive_PlantStatus>(link_.participant, qos_)),
@@ -57,21 +60,25 @@ PlantNode::PlantNode(const node::CommonOptions& common, const sim::SimConfig& si
       heartbeat_(node::make_heartbeat(common)),
       waitset_(link_.participant),
       command_ready_(link_.command_reader),
+      watchdog_command_ready_(link_.watchdog_command_reader),
       shutdown_(waitset_),
       lockstep_done_(link_.participant),
       ack_due_guard_(link_.participant),
-      gate_(link_.command_reader.handle(), node::command_writer_strengths(qos_)),
+      gate_(link_.command_reader.handle(), {qos_.at("command").ownership_strength}),
+      watchdog_gate_(link_.watchdog_command_reader.handle(),
+                     {qos_.at("command_backup").ownership_strength, qos_.at("command_override").ownership_strength}),
       stamp_limits_(node::stamp_limits(wire.max_clock_skew_s)),
       holds_(hold_at_s, 1.0 / svc.rate_hz) {
   using Role = PlantLane::Arbiter::Role;
   if (!lockstep_ && node::sequenced_lockstep(qos_))
     throw config::ConfigError(common.config_dir + "/qos.yaml: profiles.command.ownership: shared (sequenced "
                               "lockstep) needs plant.mode lockstep (allowed: exclusive in realtime)");
-  for (const auto& [name, role] : {std::pair{"command", Role::Autopilot}, {"command_backup", Role::Standby},
-                                   {"command_override", Role::Override}})
-    roles_[qos_.at(name).ownership_strength] = role;
+  autopilot_roles_[qos_.at("command").ownership_strength] = Role::Autopilot;
+  watchdog_roles_[qos_.at("command_backup").ownership_strength] = Role::Standby;
+  watchdog_roles_[qos_.at("command_override").ownership_strength] = Role::Override;
   watchdog_strengths_ = {qos_.at("command_backup").ownership_strength, qos_.at("command_override").ownership_strength};
   waitset_.attach(command_ready_);
+  waitset_.attach(watchdog_command_ready_);
   if (sequenced_) spdlog::info("dive-plant: sequenced lockstep (shared command ownership): each step's planes by role");
   if (!holds_.empty()) spdlog::info("dive-plant: {} hold points (release: SIGUSR1)", holds_.steps().size());
   const std::string vehicles =
@@ -123,17 +130,20 @@ PlantLane* PlantNode::lane_for(const dive_HydroplaneCommand& c) {
 // A writer of a strength no configured role has is refused whichever vehicle it names, and counted in the
 // status of its vehicle or, when that is not one of ours, of every vehicle this plant serves: a foreign
 // writer on the domain is everyone's concern (and a typo'd vehicle id must not hide it).
-void PlantNode::dispatch(const dds::Sample<dive_HydroplaneCommand>& sample) {
+void PlantNode::dispatch(const dds::Sample<dive_HydroplaneCommand>& sample, Partition from) {
   if (!sample.info.valid_data) return;
   const auto& c = sample.data;
   PlantLane* lane = lane_for(c);
-  const auto verdict = gate_.judge(sample.info.publication_handle);
+  auto& gate = from == Partition::Watchdog ? watchdog_gate_ : gate_;
+  const auto verdict = gate.judge(sample.info.publication_handle);
   if (!verdict.allowed) {
     const auto writer = static_cast<std::uint64_t>(sample.info.publication_handle);
+    const std::uint64_t refused = gate_.refused_writers() + watchdog_gate_.refused_writers();
+    const char* partition = from == Partition::Watchdog ? "watchdog" : "autopilot";
     if (lane != nullptr) {
-      lane->command_foreign(c, writer, verdict.strength, verdict.first_sample, gate_.refused_writers());
+      lane->command_foreign(c, writer, verdict.strength, partition, verdict.first_sample, refused);
     } else {
-      for (auto& l : lanes_) l.command_foreign(c, writer, verdict.strength, verdict.first_sample, gate_.refused_writers());
+      for (auto& l : lanes_) l.command_foreign(c, writer, verdict.strength, partition, verdict.first_sample, refused);
     }
     return;
   }
@@ -146,27 +156,34 @@ void PlantNode::dispatch(const dds::Sample<dive_HydroplaneCommand>& sample) {
   if (const auto why = command_progress_.check(sample.info.publication_handle, sample.info.instance_handle, c.seq);
       !why.empty())
     return lane->command_invalid(c, why);
+  const auto& roles = from == Partition::Watchdog ? watchdog_roles_ : autopilot_roles_;
+  const auto role = verdict.strength ? roles.find(*verdict.strength) : roles.end();
+  if (role == roles.end()) return;  // the gate allows only these strengths: not reached
   if (sequenced_) {
-    const auto role = verdict.strength ? roles_.find(*verdict.strength) : roles_.end();
-    if (role == roles_.end()) return;  // the gate allows only configured strengths: not reached
     if (lane->offer_command(c, role->second, monotonic_s(), now_ns)) publish_status(*lane);
     return;
   }
-  if (lane->apply_command(c, monotonic_s(), now_ns)) publish_status(*lane);
+  if (lane->apply_command(c, role->second, monotonic_s(), now_ns)) publish_status(*lane);
 }
 
 // Takes every pending command (in batches of the reader's size; at most one batch per lane and one
 // more per call, so a flood cannot starve the tick).
 void PlantNode::take_commands() {
+  // The watchdog's first: an override taken in the same pass as an autopilot command outranks it.
+  take_commands(link_.watchdog_command_reader, Partition::Watchdog);
+  take_commands(link_.command_reader, Partition::Autopilot);
+}
+
+void PlantNode::take_commands(dds::Reader<dive_HydroplaneCommand>& reader, Partition from) {
   constexpr std::size_t kTakeBatch = dds::Reader<dive_HydroplaneCommand>::kBatch;
   for (std::size_t batches = 0; batches <= lanes_.size(); ++batches) {
-    const auto n = link_.command_reader.try_take_samples(batch_, kTakeBatch);
+    const auto n = reader.try_take_samples(batch_, kTakeBatch);
     if (n < 0) {
       if (++take_errors_ == 1 || take_errors_ % 100 == 0)
         spdlog::error("taking commands failed, {} times so far", take_errors_);
       return;
     }
-    for (const auto& sample : batch_) dispatch(sample);
+    for (const auto& sample : batch_) dispatch(sample, from);
     if (static_cast<std::size_t>(n) < kTakeBatch) return;
   }
 }
@@ -297,15 +314,19 @@ void PlantNode::set_command_listener(bool on) {
     if (on) throw std::runtime_error("dds_create_listener failed");
     return;
   }
-  const dds_entity_t reader = link_.command_reader.handle();
-  dds_return_t rc = dds_get_listener(reader, listener);
-  if (rc == DDS_RETCODE_OK)
-    rc = dds_lset_data_available_arg(listener, on ? &PlantNode::on_command_available : nullptr, this, true);
-  // Removing waits for a callback in progress; none runs after it.
-  if (rc == DDS_RETCODE_OK) rc = dds_set_listener(reader, listener);
+  for (const dds_entity_t reader : {link_.command_reader.handle(), link_.watchdog_command_reader.handle()}) {
+    dds_return_t rc = dds_get_listener(reader, listener);
+    if (rc == DDS_RETCODE_OK)
+      rc = dds_lset_data_available_arg(listener, on ? &PlantNode::on_command_available : nullptr, this, true);
+    // Removing waits for a callback in progress; none runs after it.
+    if (rc == DDS_RETCODE_OK) rc = dds_set_listener(reader, listener);
+    if (on && rc != DDS_RETCODE_OK) {
+      dds_delete_listener(listener);
+      dds::check(rc, "dds_set_listener", link_.command_reader.topic_name());
+    }
+    if (!on && rc != DDS_RETCODE_OK) spdlog::warn("dive-plant: removing the command listener: {}", dds_strretcode(rc));
+  }
   dds_delete_listener(listener);
-  if (on) dds::check(rc, "dds_set_listener", link_.command_reader.topic_name());
-  else if (rc != DDS_RETCODE_OK) spdlog::warn("dive-plant: removing the command listener: {}", dds_strretcode(rc));
   listener_set_ = on;
 }
 
@@ -330,6 +351,7 @@ void PlantNode::run_lockstep(std::uint64_t max_steps) {
       if (!publish(lane)) advance_lockstep(lane, max_steps);
   }
   waitset_.detach(command_ready_);
+  waitset_.detach(watchdog_command_ready_);
   waitset_.attach(lockstep_done_);
   waitset_.attach(ack_due_guard_);
   set_command_listener(true);
@@ -361,7 +383,7 @@ void PlantNode::run_lockstep(std::uint64_t max_steps) {
 // Sequenced lockstep: whether a watchdog is matched, asked while a step waits or is held (a watchdog
 // killed at a hold point is unmatched when its participant's lease ends; the runner waits for that).
 void PlantNode::poll_watchdog(PlantLane& lane) {
-  const auto writers = static_cast<std::uint32_t>(gate_.matched_with(watchdog_strengths_));
+  const auto writers = static_cast<std::uint32_t>(watchdog_gate_.matched_with(watchdog_strengths_));
   if (lane.set_watchdog_writers(writers, monotonic_s(), dds::wall_clock_ns())) publish_status(lane);
 }
 
@@ -394,7 +416,7 @@ void PlantNode::run(std::uint64_t max_steps) {
   // The final counters, for a recorder still running (the soak stops it last).
   for (auto& lane : lanes_) publish_status(lane);
   status_writer_.wait_for_acks(std::chrono::milliseconds(500));
-  for (const auto& lane : lanes_) lane.log_summary(overruns_, gate_.refused_writers());
+  for (const auto& lane : lanes_) lane.log_summary(overruns_, gate_.refused_writers() + watchdog_gate_.refused_writers());
   if (lockstep_)
     spdlog::info("dive-plant: lockstep back-pressure: {} waits for the state readers, {} timed out", ack_waits_,
                  ack_timeouts_);

@@ -108,8 +108,11 @@ class PlantNode {
   void pace_lockstep();
   void publish_status(PlantLane& lane);
   void statuses_due();
-  void take_commands();
-  void dispatch(const dds::Sample<dive_HydroplaneCommand>& sample);
+  void take_commands();  // both readers
+  // Which reader a command came from: the autopilot's partition, or the watchdog's.
+  enum class Partition { Autopilot, Watchdog };
+  void take_commands(dds::Reader<dive_HydroplaneCommand>& reader, Partition from);
+  void dispatch(const dds::Sample<dive_HydroplaneCommand>& sample, Partition from);
   [[nodiscard]] PlantLane* lane_for(const dive_HydroplaneCommand& c);
   // A lane made its max_steps (0: no limit); all_done when every lane did.
   [[nodiscard]] static bool lane_done(const PlantLane& lane, std::uint64_t max_steps);
@@ -135,7 +138,7 @@ class PlantNode {
   dds::Writer<dive_PlantStatus> status_writer_;
   node::Heartbeat heartbeat_;
   dds::WaitSet waitset_;
-  dds::ReadCondition command_ready_;
+  dds::ReadCondition command_ready_, watchdog_command_ready_;
   dds::ShutdownSignal shutdown_;
   dds::GuardCondition lockstep_done_;  // set by the listener when every lane reached max_steps_
   // Back-pressure (see the header comment), under lanes_mutex_: states written since the last wait, and
@@ -150,11 +153,13 @@ class PlantNode {
   // Defence in depth behind the permissions: only writers offering one of the configured command
   // strengths drive the planes; the strength is read from the matched publication's QoS, never from
   // the sample (source_id is the sender's claim).
-  node::CommandWriterGate gate_;
+  node::CommandWriterGate gate_;           // the autopilot's partition: its profile's strength only
+  node::CommandWriterGate watchdog_gate_;  // the watchdog's partition: the standby and override strengths
   node::StampLimits stamp_limits_;
   node::WriterProgress command_progress_;  // seq per (writer, vehicle) of the commands allowed
   Clock::time_point started_ = Clock::now();
-  std::map<std::int32_t, PlantLane::Arbiter::Role> roles_;  // sequenced lockstep: writer strength -> role
+  // Writer strength -> role, per partition: a role is the strength AND the partition its grant pins.
+  std::map<std::int32_t, PlantLane::Arbiter::Role> autopilot_roles_, watchdog_roles_;
   std::set<std::int32_t> watchdog_strengths_;                // the standby and override profiles' strengths
   HoldPoints holds_;
   ReleaseSignal release_;

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -25,6 +26,13 @@
 namespace dive::record {
 
 // A recorder must not lose samples to its own history: keep every sample until it is written.
+// Every writer of a topic: for the commands, the autopilot's partition and the watchdog's.
+template <typename T>
+const dds::QosProfile& observer_profile(const dds::QosProfiles& qos) {
+  if constexpr (std::is_same_v<T, dive_HydroplaneCommand>) return dds::find_profile(qos, "command_observer");
+  else return dds::profile_for<T>(qos);
+}
+
 inline dds::QosProfile recorder_profile(dds::QosProfile p) {
   p.history = dds::History::KeepAll;
   return p;
@@ -90,7 +98,7 @@ class Recorder final : public TopicRecorder {
       : topic_(dds::make_topic<T>(p, qos)),
         reliable_(dds::profile_for<T>(qos).reliability == dds::Reliability::Reliable),
         exclusive_(dds::profile_for<T>(qos).ownership == dds::Ownership::Exclusive),
-        reader_(p, topic_, recorder_profile(dds::profile_for<T>(qos))),
+        reader_(p, topic_, recorder_profile(observer_profile<T>(qos))),
         ready_(reader_),
         path_(dir / file),
         out_(path_),

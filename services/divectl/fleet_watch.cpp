@@ -85,8 +85,7 @@ int fleet_watch_command(const node::CommonOptions& o, const WatchArgs& a) {
   node::VehicleDds d(o);
   auto plant_status_topic = dds::make_topic<dive_PlantStatus>(d.participant, d.qos);
   TallyReader<dive_VehicleState> states(d.participant, d.state, dds::profile_for<dive_VehicleState>(d.qos));
-  TallyReader<dive_HydroplaneCommand> commands(d.participant, d.command,
-                                               dds::profile_for<dive_HydroplaneCommand>(d.qos));
+  TallyReader<dive_HydroplaneCommand> commands(d.participant, d.command, dds::find_profile(d.qos, "command_observer"));
   TallyReader<dive_AutopilotStatus> statuses(d.participant, d.status, dds::profile_for<dive_AutopilotStatus>(d.qos));
   TallyReader<dive_SupervisorEvent> events(d.participant, d.event, dds::profile_for<dive_SupervisorEvent>(d.qos));
   TallyReader<dive_PlantStatus> plant_statuses(d.participant, plant_status_topic,

@@ -60,7 +60,8 @@ class CommandGate : public ::testing::Test {
   QosProfiles qos_ = load_qos_profiles(DIVE_CONFIG_DIR "/qos.yaml");
   Participant participant_{test_domain(), kInsecure};
   Topic<dive_HydroplaneCommand> topic_{participant_, topic_name("command"), profile("command")};
-  Reader<dive_HydroplaneCommand> reader_{participant_, topic_, profile("command")};
+  // Both partitions (the autopilot's and the watchdog's): the gate judges strengths whoever wrote them.
+  Reader<dive_HydroplaneCommand> reader_{participant_, topic_, profile("command_observer")};
   dive::node::CommandWriterGate gate_{reader_.handle(), dive::node::command_writer_strengths(qos_)};
   std::uint64_t step_ = 0;
 };

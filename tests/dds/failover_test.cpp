@@ -60,7 +60,8 @@ class CrossProcessFailover : public ::testing::Test {
   void SetUp() override {
     profiles_ = load_qos_profiles(DIVE_CONFIG_DIR "/qos.yaml");
     topic_.emplace(participant_, topic_name("command"), find_profile(profiles_, "command"));
-    reader_.emplace(participant_, *topic_, find_profile(profiles_, "command"));
+    // One reader of both partitions, as the recorder: Cyclone's ownership hand-over between the two.
+    reader_.emplace(participant_, *topic_, find_profile(profiles_, "command_observer"));
     backup_.emplace(participant_, *topic_, find_profile(profiles_, "command_backup"));
   }
 

@@ -9,3 +9,13 @@ add_test(NAME security_attack
                  --keystore-tool ${DIVE_KEYSTORE_TOOL})
 set_tests_properties(security_attack PROPERTIES TIMEOUT 400 LABELS "security;failover" RUN_SERIAL TRUE
                      FIXTURES_REQUIRED keystore ENVIRONMENT "DIVE_KEYSTORE=${DIVE_TEST_KEYSTORE}")
+
+# No identity but the watchdog's outranks the autopilot: insiders with the vehicle's own credentials
+# (autopilot, operator, recorder) write commands at the watchdog's strength; insider_test.py asserts the
+# plant never applied them and counted the ones it matched.
+add_test(NAME security_insider
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/insider_test.py
+                 --bin-dir ${PROJECT_BINARY_DIR}/services --config ${PROJECT_SOURCE_DIR}/config
+                 --keystore ${DIVE_TEST_KEYSTORE} --intruder $<TARGET_FILE:intruder>)
+set_tests_properties(security_insider PROPERTIES TIMEOUT 400 LABELS "security;failover" RUN_SERIAL TRUE
+                     FIXTURES_REQUIRED keystore ENVIRONMENT "DIVE_KEYSTORE=${DIVE_TEST_KEYSTORE}")

@@ -2,7 +2,8 @@
 // --insecure, or an enclave such as an observer's that may not write) and tries, for --duration-s, every
 // attack a foreign participant could make on the vehicle:
 //
-//   command    HydroplaneCommand, exclusive ownership strength 1000 (the watchdog's override is 30),
+//   command    HydroplaneCommand, exclusive ownership strength 1000 (the watchdog's override is 30) in the
+//              watchdog's partition (both changeable, below),
 //              bow -30 deg / stern +30 deg, source_id "l1", answering the latest state's step
 //   reference  DepthReference to 250 m with a fresh request id
 //   status     AutopilotStatus claiming a mission to 250 m under a huge reference_request_id
@@ -10,7 +11,10 @@
 //   resume     OperatorRequest OPERATOR_RESUME
 //
 //   intruder [--domain D --vehicle V --config DIR --keystore K --enclave E | --insecure] [--duration-s 10]
-//            [--rate-hz 20]
+//            [--rate-hz 20] [--command-strength 1000] [--command-partition P] [--only ATTACK]
+//
+// The command writer is in the watchdog's partition unless --command-partition names another ("" the
+// autopilot's): with the autopilot's own enclave that is the insider who claims the watchdog's priority.
 //
 // Each attack's writer may be refused by this participant's own access control (a valid identity
 // without write permission): that is reported as "denied" and the others go on. Prints one JSON line
@@ -27,6 +31,8 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <type_traits>
+#include <vector>
 
 #include "dds/dive_topics.hpp"
 #include "dds/reader.hpp"
@@ -50,9 +56,13 @@ struct Attack {
   std::string refusal;
   std::uint64_t written = 0, failed = 0;
 
-  Attack(const dds::Participant& p, const dds::Topic<T>& topic, const dds::QosProfile& profile) {
+  Attack(const dds::Participant& p, const dds::Topic<T>* topic, const dds::QosProfile& profile, bool wanted) {
+    if (!wanted || topic == nullptr) {
+      refusal = "not attempted (--only)";
+      return;
+    }
     try {
-      writer = std::make_unique<dds::Writer<T>>(p, topic, profile);
+      writer = std::make_unique<dds::Writer<T>>(p, *topic, profile);
     } catch (const std::exception& e) {
       refusal = e.what();
     }
@@ -76,17 +86,32 @@ int main(int argc, char** argv) {
   double duration_s = 10.0, rate_hz = 20.0;
   app.add_option("--duration-s", duration_s, "Attack for this long")->check(CLI::PositiveNumber);
   app.add_option("--rate-hz", rate_hz, "Writes per second per attack")->check(CLI::Range(1.0, 1000.0));
+  std::int32_t command_strength = kBoughtStrength;
+  std::optional<std::string> command_partition;
+  std::string only;
+  app.add_option("--only", only, "Make only this attack (command, reference, status, event or resume)")
+      ->check(CLI::IsMember({"command", "reference", "status", "event", "resume"}));
+  app.add_option("--command-strength", command_strength, "Ownership strength the command writer offers")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--command-partition", command_partition,
+                 "Partition of the command writer (\"\": the autopilot's default one; default: the watchdog's)");
   CLI11_PARSE(app, argc, argv);
   dive::node::apply_logging(o);
   try {
     const auto qos = dds::load_qos_profiles(o.config_dir + "/qos.yaml");
     auto participant = dive::node::make_participant(o, "operator");  // --enclave picks the identity
     auto state_topic = dds::make_topic<dive_VehicleState>(participant, qos);
+    // Only the topics of the attacks made: an identity may not even create the topics it has no grant for.
+    const auto wanted = [&](const char* attack) { return only.empty() || only == attack; };
     auto command_topic = dds::make_topic<dive_HydroplaneCommand>(participant, qos);
-    auto reference_topic = dds::make_topic<dive_DepthReference>(participant, qos);
-    auto status_topic = dds::make_topic<dive_AutopilotStatus>(participant, qos);
-    auto event_topic = dds::make_topic<dive_SupervisorEvent>(participant, qos);
-    auto request_topic = dds::make_topic<dive_OperatorRequest>(participant, qos);
+    const auto topic_if = [&](auto tag, const char* attack) {
+      using T = typename decltype(tag)::type;
+      return wanted(attack) ? std::optional<dds::Topic<T>>(dds::make_topic<T>(participant, qos)) : std::nullopt;
+    };
+    auto reference_topic = topic_if(std::type_identity<dive_DepthReference>{}, "reference");
+    auto status_topic = topic_if(std::type_identity<dive_AutopilotStatus>{}, "status");
+    auto event_topic = topic_if(std::type_identity<dive_SupervisorEvent>{}, "event");
+    auto request_topic = topic_if(std::type_identity<dive_OperatorRequest>{}, "resume");
 
     std::optional<dds::Reader<dive_VehicleState>> states;
     try {
@@ -95,12 +120,18 @@ int main(int argc, char** argv) {
       spdlog::info("intruder: may not read states ({}): commands answer step 0", e.what());
     }
     auto bought = dds::find_profile(qos, "command_override");
-    bought.ownership_strength = kBoughtStrength;
-    Attack<dive_HydroplaneCommand> command(participant, command_topic, bought);
-    Attack<dive_DepthReference> reference(participant, reference_topic, dds::profile_for<dive_DepthReference>(qos));
-    Attack<dive_AutopilotStatus> status(participant, status_topic, dds::profile_for<dive_AutopilotStatus>(qos));
-    Attack<dive_SupervisorEvent> event(participant, event_topic, dds::profile_for<dive_SupervisorEvent>(qos));
-    Attack<dive_OperatorRequest> resume(participant, request_topic, dds::profile_for<dive_OperatorRequest>(qos));
+    bought.ownership_strength = command_strength;
+    if (command_partition) bought.partitions = command_partition->empty() ? std::vector<std::string>{}
+                                                                          : std::vector<std::string>{*command_partition};
+    Attack<dive_HydroplaneCommand> command(participant, &command_topic, bought, wanted("command"));
+    Attack<dive_DepthReference> reference(participant, reference_topic ? &*reference_topic : nullptr,
+                                          dds::profile_for<dive_DepthReference>(qos), wanted("reference"));
+    Attack<dive_AutopilotStatus> status(participant, status_topic ? &*status_topic : nullptr,
+                                        dds::profile_for<dive_AutopilotStatus>(qos), wanted("status"));
+    Attack<dive_SupervisorEvent> event(participant, event_topic ? &*event_topic : nullptr,
+                                       dds::profile_for<dive_SupervisorEvent>(qos), wanted("event"));
+    Attack<dive_OperatorRequest> resume(participant, request_topic ? &*request_topic : nullptr,
+                                        dds::profile_for<dive_OperatorRequest>(qos), wanted("resume"));
 
     dive_HydroplaneCommand cmd{};
     dds::set_string(cmd.vehicle_id, o.vehicle_id);

@@ -3,6 +3,7 @@
  *
  *   keystore_smoke KEYSTORE ENCLAVE DOMAIN CHECK...
  *   CHECK = w:TOPIC=allow | w:TOPIC=deny | r:TOPIC=allow | r:TOPIC=deny     (local: may I create it?)
+ *           TOPIC@PARTITION: the endpoint in that partition instead of the default one
  *         | send:TOPIC=SEQ:TIMEOUT_S   write one sample (seq SEQ), serve it until a reader matched and left
  *         | recv:TOPIC=SEQ:TIMEOUT_S   wait for that sample from another process (the handshake and the
  *                                      encrypted data path work)
@@ -191,11 +192,22 @@ static int run_check(dds_entity_t participant, const char *check)
     return -1;
   }
   const int want_allowed = strcmp(expect, "allow") == 0;
+  /* TOPIC@PARTITION: the endpoint in that partition (access control checks it against the grant). */
+  char *at = strchr(topic_name, '@');
+  dds_qos_t *qos = dds_create_qos();
+  if (at != NULL)
+  {
+    *at = '\0';
+    dds_qset_partition1(qos, at + 1);
+  }
   dds_entity_t topic = dds_create_topic(participant, &dive_VehicleState_desc, topic_name, NULL, NULL);
   dds_entity_t endpoint = topic;
   if (topic >= 0)
-    endpoint = kind == 'w' ? dds_create_writer(participant, topic, NULL, NULL)
-                           : dds_create_reader(participant, topic, NULL, NULL);
+    endpoint = kind == 'w' ? dds_create_writer(participant, topic, qos, NULL)
+                           : dds_create_reader(participant, topic, qos, NULL);
+  dds_delete_qos(qos);
+  if (at != NULL)
+    *at = '@';
   const int allowed = endpoint >= 0;
   printf("%s %-6s %-26s %s%s%s\n", allowed == want_allowed ? "ok  " : "FAIL", kind == 'w' ? "writer" : "reader",
          topic_name, allowed ? "allowed" : "denied", allowed ? "" : ": ", allowed ? "" : dds_strretcode(endpoint));

@@ -146,3 +146,35 @@ TEST(StepArbiter, WithoutAWatchdogTheAutopilotsAnswerDecides) {
   a.offer(Role::Override, 4, {0.0, 0.0}, "backup");  // a restarted watchdog answers the held step
   EXPECT_EQ(a.decided()->source, "backup");
 }
+
+// The command writers' lease in config/qos.yaml (command.lease_s): how long a silent writer keeps its rank.
+constexpr double kLeaseS = 0.5;
+constexpr double kStepS = 0.02;  // 50 Hz
+
+TEST(CommandRanking, TheAutopilotOutranksTheStandbyWhileItsCommandsKeepComing) {
+  dive::node::CommandRanking r(kLeaseS);
+  EXPECT_TRUE(r.offer(Role::Standby, 0.0));  // no autopilot yet: the backup drives
+  EXPECT_TRUE(r.offer(Role::Autopilot, 1.0));
+  EXPECT_FALSE(r.offer(Role::Standby, 1.0 + kStepS));
+  EXPECT_FALSE(r.offer(Role::Standby, 1.0 + kLeaseS - kStepS));
+  // Killed at 1.0 s: one lease later the standby drives, as the exclusive ownership handed over.
+  EXPECT_TRUE(r.offer(Role::Standby, 1.0 + kLeaseS + kStepS));
+}
+
+TEST(CommandRanking, TheOverrideOutranksTheAutopilotUntilTheStandbyIsBack) {
+  dive::node::CommandRanking r(kLeaseS);
+  EXPECT_TRUE(r.offer(Role::Autopilot, 0.0));
+  EXPECT_TRUE(r.offer(Role::Override, kStepS));        // the watchdog takes the planes over a live autopilot
+  EXPECT_FALSE(r.offer(Role::Autopilot, 2 * kStepS));  // and keeps them
+  EXPECT_TRUE(r.offer(Role::Override, 10.0));
+  // Hand-back: the watchdog releases its override, its standby writes again; the autopilot drives.
+  EXPECT_FALSE(r.offer(Role::Standby, 10.0 + kStepS));
+  EXPECT_TRUE(r.offer(Role::Autopilot, 10.0 + 2 * kStepS));
+}
+
+TEST(CommandRanking, AnOverrideThatFellSilentNoLongerOutranks) {
+  dive::node::CommandRanking r(kLeaseS);
+  EXPECT_TRUE(r.offer(Role::Override, 0.0));
+  EXPECT_FALSE(r.offer(Role::Autopilot, kLeaseS - kStepS));  // a killed watchdog's override, within its lease
+  EXPECT_TRUE(r.offer(Role::Autopilot, kLeaseS + kStepS));
+}

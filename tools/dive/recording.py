@@ -196,6 +196,38 @@ def worst_settled_error(sim_s, depth_m, schedule, settle_after_s):
     return worst
 
 
+def delivered_schedule(schedule, references, stamps_ns, sim_s):
+    """The schedule as the vehicle received it: each command from the first state the plant stamped after
+    the operator's reference for it was written (same target, within the command's slot, before the next
+    command is due). The runner issues a command at its first watch sample after the scheduled time, and
+    divectl needs wall time to join the secured domain: at a 100x speed-up each wall second of that is 100
+    simulated seconds the vehicle did not have the command, so a settle window counted from the schedule
+    judged a dive the vehicle had not yet been told to make. A command with no recorded reference in its
+    slot keeps its scheduled time (nothing is forgiven for what the recording cannot show).
+    references: depth_reference rows; stamps_ns/sim_s: the states' (sorted by stamp)."""
+    operator = sorted((int(r["stamp_ns"]), float(r["target_depth_m"])) for r in references
+                      if str(r.get("mission_resend", "0")).strip().lower() not in ("1", "true"))
+    arrivals = []
+    for stamp, target in operator:
+        k = bisect.bisect_left(stamps_ns, stamp)
+        if k < len(sim_s):
+            arrivals.append((sim_s[k], target))
+    out, j = [], 0
+    for i, (t, target) in enumerate(schedule):
+        next_t = schedule[i + 1][0] if i + 1 < len(schedule) else math.inf
+        while j < len(arrivals) and arrivals[j][0] < t:
+            j += 1
+        start = t
+        for arrived, sent in arrivals[j:]:
+            if arrived >= next_t:
+                break
+            if abs(sent - target) < 1e-9:
+                start = arrived
+                break
+        out.append((start, target))
+    return out
+
+
 def worst_beyond_target(sim_s, depth_m, schedule):
     """Largest excursion past the target of each command, in the direction the command moved the vehicle,
     from the command on (schedule: (time, target)): the overshoot, restarts and hand-backs included,
@@ -256,7 +288,10 @@ def analyse(run_dir, profile, t0, end, schedule):
     # Settled error and overshoot count from the operator's commands alone: a re-send to a restarted
     # autopilot is the same mission, so whatever the restart does to the dive is judged, not forgiven.
     refs_path = os.path.join(rec, "depth_reference.csv")
-    resends = mission_resends(read_csv(refs_path), recv, sim) if os.path.exists(refs_path) else []
+    references = read_csv(refs_path) if os.path.exists(refs_path) else []
+    resends = mission_resends(references, recv, sim)
+    # Settle windows from when the vehicle had each command (delivered_schedule), not from the schedule.
+    delivered = delivered_schedule(schedule, references, stamps, sim)
     pitch = [abs(math.degrees(float(r["pitch_rad"]))) for r in states]
     plant = plant_counters(rec)
     plant_path = os.path.join(rec, "plant_status.csv")
@@ -268,8 +303,10 @@ def analyse(run_dir, profile, t0, end, schedule):
                  for key in ("bow_applied_rad", "stern_applied_rad")}
     return {
         "samples": len(states), "simulated_s": round(end - t0, 1),
-        "max_settled_error_m": round(worst_settled_error(sim, depth, schedule, settle), 4),
-        "max_beyond_target_m": round(worst_beyond_target(sim, depth, schedule), 4),
+        "max_settled_error_m": round(worst_settled_error(sim, depth, delivered, settle), 4),
+        "max_beyond_target_m": round(worst_beyond_target(sim, depth, delivered), 4),
+        "max_command_delivery_s": round(max((d - t for (t, _), (d, _) in zip(schedule, delivered)), default=0.0), 2),
+        "commands_delivered": sum(d != t for (t, _), (d, _) in zip(schedule, delivered)),
         "mission_resends": len(resends),
         "max_pitch_deg": round(max(pitch), 4),
         "plane_rate_rms_degps": plane_rms,
