@@ -165,8 +165,10 @@ TEST(CommandRanking, TheOverrideOutranksTheAutopilotUntilTheStandbyIsBack) {
   dive::node::CommandRanking r(kLeaseS);
   EXPECT_TRUE(r.offer(Role::Autopilot, 0.0));
   EXPECT_TRUE(r.offer(Role::Override, kStepS));        // the watchdog takes the planes over a live autopilot
-  EXPECT_FALSE(r.offer(Role::Autopilot, 2 * kStepS));  // and keeps them
-  EXPECT_TRUE(r.offer(Role::Override, 10.0));
+  for (double t = 2 * kStepS; t < 10.0; t += kStepS) {
+    EXPECT_FALSE(r.offer(Role::Autopilot, t));  // and keeps them while the live autopilot writes on
+    EXPECT_TRUE(r.offer(Role::Override, t));
+  }
   // Hand-back: the watchdog releases its override, its standby writes again; the autopilot drives.
   EXPECT_FALSE(r.offer(Role::Standby, 10.0 + kStepS));
   EXPECT_TRUE(r.offer(Role::Autopilot, 10.0 + 2 * kStepS));
