@@ -28,9 +28,12 @@ STATUS, EVENT, REQUEST, PLANT_STATUS = ("dive/autopilot_status", "dive/superviso
 TOPICS = [STATE, COMMAND, REFERENCE, STATUS, EVENT, REQUEST, PLANT_STATUS]
 # Who may write what: the contract (issue 10), written out here independently of the tool.
 WRITERS = {
-    STATE: {"plant"}, PLANT_STATUS: {"plant"}, COMMAND: {"autopilot", "watchdog"},
+    STATE: {"plant"}, PLANT_STATUS: {"plant"}, COMMAND: {"autopilot"},
     REFERENCE: {"operator", "watchdog"}, REQUEST: {"operator"}, STATUS: {"autopilot"}, EVENT: {"watchdog"},
 }
+# The command partition only the watchdog's grant may write (config/qos.yaml command_backup/override): the
+# default partition above is the autopilot's alone.
+WATCHDOG_PARTITION_WRITERS = {f"{COMMAND}@watchdog": {"watchdog"}}
 SERVICES = ["plant", "autopilot", "watchdog", "recorder"]
 ENCLAVE_FILES = ["cert.pem", "key.pem", "permissions.xml", "permissions.p7s", "identity_ca.cert.pem",
                  "permissions_ca.cert.pem", "governance.p7s"]
@@ -223,7 +226,8 @@ def test_add_operator_and_observer():
 def test_write_permission_matrix_enforced_by_cyclone():
     ks = fresh_keystore()
     for name in SERVICES + ["operator"]:
-        checks = [f"w:{t}={'allow' if name in WRITERS[t] else 'deny'}" for t in TOPICS]
+        checks = [f"w:{t}={'allow' if name in writers[t] else 'deny'}"
+                  for writers in (WRITERS, WATCHDOG_PARTITION_WRITERS) for t in writers]
         rc, out = smoke(ks, name, checks)
         assert rc == 0, f"{name}:\n{out}"
     for name in ["recorder", "operator"]:  # they read everything
