@@ -143,7 +143,9 @@ int depth_command(const node::CommonOptions& o, const DepthArgs& a) {
   }
   status_reader.reset();  // not needed further: a --wait of minutes would only fill its history
   // Flushed: whoever waits on this line (an operator behind a pipe, a script) learns of the acknowledgement now.
-  if (!a.json) std::cout << "requested depth " << target_m << " m (" << target_m * node::kFtPerM << " ft)" << std::endl;
+  if (!a.json)
+    std::cout << "requested depth " << target_m << " m (" << target_m * node::kFtPerM
+              << " ft), acknowledged by the autopilot at step " << *ack_step << std::endl;
   if (!a.wait) return kOk;
   // Metrics in the paper's units (ft, deg) from the state stream, time from the acknowledged step.
   const double target_ft = target_m * node::kFtPerM;

@@ -196,6 +196,18 @@ def worst_settled_error(sim_s, depth_m, schedule, settle_after_s):
     return worst
 
 
+def acknowledged_schedule(schedule, ack_steps, steps, sim_s):
+    """The schedule from the steps the autopilot acknowledged each command at (divectl depth reports it;
+    None where it did not), as (sim time, target); entries without an acknowledgement stay None.
+    steps/sim_s: the states' (sorted)."""
+    out = []
+    for i, (_, target) in enumerate(schedule):
+        step = ack_steps[i] if ack_steps and i < len(ack_steps) else None
+        k = bisect.bisect_left(steps, step) if step is not None else len(steps)
+        out.append((sim_s[k], target) if k < len(steps) else None)
+    return out
+
+
 def delivered_schedule(schedule, references, stamps_ns, sim_s):
     """The schedule as the vehicle received it: each command from the first state the plant stamped after
     the operator's reference for it was written (same target, within the command's slot, before the next
@@ -270,7 +282,7 @@ def rms_rate_degps(sim_s, angle_rad):
     return round(math.sqrt(sq / n), 3) if n else 0.0
 
 
-def analyse(run_dir, profile, t0, end, schedule):
+def analyse(run_dir, profile, t0, end, schedule, ack_steps=None):
     """The run's figures (summary dict) and the rows the plots need (states, status, timeline)."""
     rec = os.path.join(run_dir, "recording")
     states = [r for r in read_csv(os.path.join(rec, "vehicle_state.csv"), STATE_COLUMNS) if t0 <= float(r["sim_time_s"]) <= end]
@@ -290,8 +302,12 @@ def analyse(run_dir, profile, t0, end, schedule):
     refs_path = os.path.join(rec, "depth_reference.csv")
     references = read_csv(refs_path) if os.path.exists(refs_path) else []
     resends = mission_resends(references, recv, sim)
-    # Settle windows from when the vehicle had each command (delivered_schedule), not from the schedule.
-    delivered = delivered_schedule(schedule, references, stamps, sim)
+    # Settle windows from when the vehicle had each command, not from the schedule: the step the autopilot
+    # acknowledged it at, else the recorded reference (delivered_schedule), else the schedule.
+    steps = [int(r["step"]) for r in states]
+    in_order = all(a <= b for a, b in zip(steps, steps[1:]))  # a restarted plant numbers its steps again
+    acknowledged = acknowledged_schedule(schedule, ack_steps if in_order else None, steps, sim)
+    delivered = [ack or rec for ack, rec in zip(acknowledged, delivered_schedule(schedule, references, stamps, sim))]
     pitch = [abs(math.degrees(float(r["pitch_rad"]))) for r in states]
     plant = plant_counters(rec)
     plant_path = os.path.join(rec, "plant_status.csv")
@@ -306,7 +322,7 @@ def analyse(run_dir, profile, t0, end, schedule):
         "max_settled_error_m": round(worst_settled_error(sim, depth, delivered, settle), 4),
         "max_beyond_target_m": round(worst_beyond_target(sim, depth, delivered), 4),
         "max_command_delivery_s": round(max((d - t for (t, _), (d, _) in zip(schedule, delivered)), default=0.0), 2),
-        "commands_delivered": sum(d != t for (t, _), (d, _) in zip(schedule, delivered)),
+        "commands_acknowledged": sum(a is not None for a in acknowledged),
         "mission_resends": len(resends),
         "max_pitch_deg": round(max(pitch), 4),
         "plane_rate_rms_degps": plane_rms,
