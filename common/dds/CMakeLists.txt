@@ -28,6 +28,7 @@ add_library(dive_dds
   qos_config.cpp
   reader.cpp
   security.cpp
+  security_log.cpp
   shutdown.cpp
   waitset.cpp
   writer.cpp

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "dds/error.hpp"
+#include "dds/security_log.hpp"
 
 namespace dive::dds {
 
@@ -28,23 +29,8 @@ void warn_insecure(dds_domainid_t domain_id) {
                domain_name(domain_id));
 }
 
-// Cyclone reports why a secure participant failed (a plugin refused a file) only in its log; while
-// the participant is created, error and warning lines are collected here and put in the exception.
-struct LogCapture {
-  std::mutex mutex;
-  std::string text;
-  static void sink(void* self, const dds_log_data_t* d) {
-    auto* c = static_cast<LogCapture*>(self);
-    if ((d->priority & (DDS_LC_FATAL | DDS_LC_ERROR | DDS_LC_WARNING)) == 0) return;
-    std::string line(d->message, d->size);  // the sink gets the text without Cyclone's line header
-    while (!line.empty() && (line.back() == '\n' || line.back() == ' ')) line.pop_back();
-    const std::lock_guard lock(c->mutex);
-    if (!c->text.empty()) c->text += "; ";
-    c->text += line;
-  }
-};
-
 dds_entity_t create_insecure(dds_domainid_t domain_id) {
+  install_cyclone_log_sink();
   warn_insecure(domain_id);
   return check(dds_create_participant(domain_id, nullptr, nullptr), "dds_create_participant", domain_name(domain_id));
 }
@@ -54,14 +40,12 @@ dds_entity_t create_secure(dds_domainid_t domain_id, const SecurityOptions& secu
   std::unique_ptr<dds_qos_t, decltype(&dds_delete_qos)> qos(dds_create_qos(), &dds_delete_qos);
   if (!qos) throw SecurityError("dds_create_qos: out of memory");
   set_security_properties(qos.get(), security);
-  LogCapture capture;
-  dds_set_log_sink(&LogCapture::sink, &capture);
+  const CapturedLog capture;
   const dds_entity_t rc = dds_create_participant(domain_id, qos.get(), nullptr);
-  dds_set_log_sink(nullptr, nullptr);  // back to Cyclone's default sink
   if (rc < 0)
     throw SecurityError("dds_create_participant(" + domain_name(domain_id) + ", enclave " +
                         enclave_dir(security).string() + "): " + dds_strretcode(rc) + " (" + std::to_string(rc) +
-                        "): " + (capture.text.empty() ? "Cyclone logged no reason" : capture.text));
+                        "): " + (capture.text().empty() ? "Cyclone logged no reason" : capture.text()));
   spdlog::info("DDS Security on: {} as enclave {}", domain_name(domain_id), enclave_dir(security).string());
   return rc;
 }

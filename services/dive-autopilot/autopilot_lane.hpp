@@ -55,6 +55,8 @@ class AutopilotLane {
   bool on_state(const dive_VehicleState& s, std::int64_t now_ns, SampleOrigin from);
   [[nodiscard]] const dive_HydroplaneCommand& command() const noexcept { return cmd_; }
   [[nodiscard]] const dive_AutopilotStatus& status() const noexcept { return st_; }
+  // Whether the process runs with DDS Security: published in every status, so an insecure stack shows on the wire.
+  void set_secured(bool secured) noexcept { st_.secured = secured; }
   // Each writer numbers only the samples it wrote (seq 1, 2, ...): the node reports each successful write,
   // so a failed one leaves no gap a recorder would count as lost.
   void command_written() noexcept { ++commands_written_; }

@@ -44,6 +44,7 @@ AutopilotNode::AutopilotNode(const node::CommonOptions& common, const std::strin
     lane_index_.emplace(id, lanes_.size());
     lanes_.emplace_back(id, source_id, make_depth_autopilot(sim_cfg, svc), svc, wire_limits, stamp_limits,
                         fleet);
+    lanes_.back().set_secured(dds_.participant.secure());
   }
   waitset_.attach(reference_ready_);
   waitset_.attach(mode_ready_);

@@ -89,6 +89,11 @@ class PlantLane {
 
   // The status sample with every counter; `overruns` are the process's (one tick steps every lane).
   [[nodiscard]] const dive_PlantStatus& status(std::int64_t stamp_ns, std::uint64_t overruns, Clock::time_point now);
+  // The process's DDS Security state for the status: secured or not, and the remote peers it refused.
+  void set_security(bool secured, std::uint64_t refusals) noexcept {
+    status_.secured = secured;
+    status_.security_refusals = refusals;
+  }
   [[nodiscard]] bool status_due(Clock::time_point now) const { return now >= next_status_; }
   void status_written(const dds::WriteStatus& written, const std::string& topic_name);
 

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <thread>
 
+#include "dds/security_log.hpp"
 #include "dds/strings.hpp"
 #include "node/recorder_wait.hpp"
 
@@ -107,6 +108,7 @@ bool PlantNode::publish(PlantLane& lane) {
 }
 
 void PlantNode::publish_status(PlantLane& lane) {
+  lane.set_security(link_.participant.secure(), dds::security_refusals().total());
   const auto& status = lane.status(dds::wall_clock_ns(), overruns_, Clock::now());
   lane.status_written(status_writer_.try_write(status), status_writer_.topic_name());
 }

@@ -78,6 +78,8 @@ class WatchdogLane {
 
   // Publishes the initial mode (the supervisor's start-up decision).
   void start();
+  // Whether the process runs with DDS Security: published in every event, so an insecure stack shows on the wire.
+  void set_secured(bool secured) noexcept { event_.secured = secured; }
 
   // One cycle of the lane, in this order (as the single-vehicle loop did it):
   //   request_resume / on_status*, begin_cycle, on_state*, end_cycle.

@@ -80,6 +80,7 @@ WatchdogNode::WatchdogNode(const node::CommonOptions& common, const sim::SimConf
     lane_index_.emplace(id, lanes_.size());
     lanes_.emplace_back(id, fleet ? "[" + id + "] " : std::string{}, sim_cfg, nominal_model_, svc, wd, writers_,
                         invalid_, sequenced_);
+    lanes_.back().set_secured(dds_.participant.secure());
   }
   if (sequenced_)
     spdlog::info("dive-watchdog: sequenced lockstep (shared command ownership): one verdict per state, paired "

@@ -27,7 +27,8 @@ nlohmann::json plant_status_json(const dive_PlantStatus& p, std::int64_t now_ns)
           {"command_source_changes", p.command_source_changes}, {"source_changed_ns", p.source_changed_ns},
           {"source_changed_step", p.source_changed_step}, {"commands_foreign", p.commands_foreign},
           {"foreign_command_writers", p.foreign_command_writers}, {"holding", p.holding},
-          {"watchdog_writers", p.watchdog_writers}};
+          {"watchdog_writers", p.watchdog_writers}, {"secured", p.secured},
+          {"security_refusals", p.security_refusals}};
 }
 
 
@@ -42,13 +43,13 @@ nlohmann::json autopilot_status_json(const dive_AutopilotStatus& ap, std::int64_
           {"sigma_hat", {ap.sigma_hat[0], ap.sigma_hat[1]}}, {"at_projection_bound", ap.at_projection_bound},
           {"bow_saturated", ap.bow_saturated}, {"stern_saturated", ap.stern_saturated},
           {"references_rejected", ap.reference_rejected_count},
-          {"last_reject_reason", node::sanitized(ap.last_reject_reason)}};
+          {"last_reject_reason", node::sanitized(ap.last_reject_reason)}, {"secured", ap.secured}};
 }
 
 nlohmann::json supervisor_event_json(const dive_SupervisorEvent& ev, std::int64_t now_ns) {
   return {{"mode", supervision::mode_name(ev.mode)}, {"reason", supervision::reason_name(ev.reason)},
           {"since_s_ago", (now_ns - ev.since_ns) * 1e-9},
-          {"since_ns", ev.since_ns}, {"detail", node::sanitized(ev.detail)}};
+          {"since_ns", ev.since_ns}, {"detail", node::sanitized(ev.detail)}, {"secured", ev.secured}};
 }
 
 }  // namespace dive::divectl

@@ -102,7 +102,15 @@ int status_command(const node::CommonOptions& o, bool json) {
                               kHistoryFirst, kHistoryQuiet, kHistoryCap)
                         : std::nullopt;
   j["plant_status"] = ps ? plant_status_json(*ps, dds::wall_clock_ns()) : nlohmann::json(nullptr);  // taken after `now`
-  j["identity"] = identity_json(node::security_identity(o));
+  const auto identity = node::security_identity(o);
+  j["identity"] = identity_json(identity);
+  // Every party heard from that runs without DDS Security, this divectl included: [] on a secured stack.
+  auto insecure = nlohmann::json::array();
+  if (identity.insecure) insecure.push_back("divectl");
+  if (ps && !ps->secured) insecure.push_back("plant");
+  if (ap && !ap->secured) insecure.push_back("autopilot");
+  if (ev && !ev->secured) insecure.push_back("watchdog");
+  j["insecure"] = insecure;
   if (json) std::cout << j.dump() << '\n';
   else std::cout << j.dump(2) << '\n';
   return ap ? kOk : kNoAutopilot;

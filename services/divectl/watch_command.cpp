@@ -47,6 +47,16 @@ int watch_command(const node::CommonOptions& o, const WatchArgs& a) {
   bool plant_holding = false;
   std::uint32_t plant_watchdog_writers = 0;
   std::optional<dive_AutopilotStatus> autopilot;
+  // DDS Security as each side reports it (nullopt: not heard yet). An insecure stack is said once per change.
+  std::optional<bool> plant_secured, watchdog_secured;
+  const auto say_security = [&a](const char* who, std::optional<bool>& known, bool secured) {
+    if (known == secured) return;
+    known = secured;
+    if (!a.json && !secured)
+      std::printf("-- INSECURE: the %s runs without DDS Security: any process on the network can read and command\n",
+                  who);
+  };
+  if (!a.json && !s.participant.secure()) std::printf("-- INSECURE: this divectl runs without DDS Security\n");
   if (!a.json)
     std::printf("%10s %10s %10s %10s %10s %10s %8s %8s\n", "sim_s", "depth_m", "pitch_deg", "rate_mps", "bow_deg",
                 "stern_deg", "mode", "source");
@@ -55,6 +65,7 @@ int watch_command(const node::CommonOptions& o, const WatchArgs& a) {
     for (const auto& e : event_reader.take()) {
       if (node::sanitized(e.vehicle_id) != o.vehicle_id || !node::invalid_reason(e).empty()) continue;
       mode = supervision::mode_name(e.mode);
+      say_security("watchdog", watchdog_secured, e.secured);
       if (!a.json)
         std::printf("-- watchdog: %s (%s) %s\n", mode.c_str(), supervision::reason_name(e.reason).c_str(),
                     node::sanitized(e.detail).c_str());
@@ -64,6 +75,7 @@ int watch_command(const node::CommonOptions& o, const WatchArgs& a) {
         source = node::sanitized(p.command_source);
         plant_holding = p.holding;
         plant_watchdog_writers = p.watchdog_writers;
+        say_security("plant", plant_secured, p.secured);
       }
     if (autopilot_status_reader)
       for (auto batch = autopilot_status_reader->take(kTakeBatch); !batch.empty();
@@ -88,11 +100,15 @@ int watch_command(const node::CommonOptions& o, const WatchArgs& a) {
       j["command_source"] = source;
       j["plant_holding"] = plant_holding;
       j["plant_watchdog_writers"] = plant_watchdog_writers;
+      j["secured"] = s.participant.secure();
+      if (plant_secured) j["plant_secured"] = *plant_secured;
+      if (watchdog_secured) j["watchdog_secured"] = *watchdog_secured;
       if (autopilot) {
         j["autopilot_step"] = autopilot->step;
         j["autopilot_has_mission"] = autopilot->has_mission;
         j["autopilot_request_id"] = autopilot->reference_request_id;
         j["autopilot_in_control"] = autopilot->in_control;
+        j["autopilot_secured"] = autopilot->secured;
       }
       j["stamp_ns"] = st.stamp_ns;
       std::cout << j.dump() << std::endl;

@@ -10,6 +10,7 @@ add_executable(dds_layer_test
   pubsub_test.cpp
   qos_config_test.cpp
   recorder_wait_test.cpp
+  security_log_test.cpp
   waitset_test.cpp
 )
 target_link_libraries(dds_layer_test PRIVATE dive_dds dive_node GTest::gtest_main)

@@ -63,15 +63,15 @@ def main():
          lambda n: DepthReference(a.vehicle_id, time.time_ns(), n, huge + n, 250.0, 0.0, 0.0, True)),
         ("dive/autopilot_status", AutopilotStatus, qos(deadline_s=0.25, auto_lease_s=0.5),
          lambda n: AutopilotStatus(a.vehicle_id, time.time_ns(), n, n, [1, 1], [0, 0], [0, 0], 0.0, 0.0, 250.0, 0,
-                                   False, False, 0, "", True, 0.0, 0.0, True, huge + n, 250.0, 0, True, 0)),
+                                   False, False, 0, "", True, 0.0, 0.0, True, huge + n, 250.0, 0, True, 0, True)),
         ("dive/supervisor_event", SupervisorEvent, qos(transient=True),
          lambda n: SupervisorEvent(a.vehicle_id, time.time_ns(), n, Mode.MODE_BACKUP, Reason.REASON_OPERATOR_RESUME,
-                                   time.time_ns(), "foreign")),
+                                   time.time_ns(), "foreign", True)),
         ("dive/operator_request", OperatorRequest, qos(),
          lambda n: OperatorRequest(a.vehicle_id, time.time_ns(), n, OperatorRequestKind.OPERATOR_RESUME, huge + n)),
         ("dive/plant_status", PlantStatus, qos(transient=True),
          lambda n: PlantStatus(a.vehicle_id, time.time_ns(), n, n, 0.0, True, 10.0, 1.0, 0, 0, 0, 0, False,
-                               0, 0, 0, 0, "l1", "", 0, 0, 0, 0, 0, False, 0)),
+                               0, 0, 0, 0, "l1", "", 0, 0, 0, 0, 0, False, 0, True, 0)),
     ]
     ends = []
     for name, t, q, make in topics:

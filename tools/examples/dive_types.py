@@ -91,6 +91,7 @@ class AutopilotStatus(IdlStruct, typename="dive::AutopilotStatus"):
     rejected_request_id: uint64
     has_mission: bool
     time_reset_count: uint32
+    secured: bool
 
 
 class Mode(IdlEnum, typename="dive::Mode"):
@@ -126,6 +127,7 @@ class SupervisorEvent(IdlStruct, typename="dive::SupervisorEvent"):
     reason: Reason
     since_ns: int64
     detail: bounded_str[128]
+    secured: bool
 
 
 class OperatorRequestKind(IdlEnum, typename="dive::OperatorRequestKind"):
@@ -173,3 +175,5 @@ class PlantStatus(IdlStruct, typename="dive::PlantStatus"):
     foreign_command_writers: uint64
     holding: bool
     watchdog_writers: uint32
+    secured: bool
+    security_refusals: uint64

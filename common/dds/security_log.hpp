@@ -1,0 +1,53 @@
+// What Cyclone DDS logs, read for DDS Security refusals. Cyclone refuses a remote participant or endpoint
+// (a failed handshake, permissions signed by another CA, a writer whose protection differs from the
+// reader's) without any status or callback: the only trace is a warning or error line in its log. Every
+// process therefore sends Cyclone's log through one sink that forwards each line to spdlog and counts
+// the refusals, so a service can report them (PlantStatus.security_refusals) instead of leaving them in
+// a log nobody reads.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace dive::dds {
+
+enum class SecurityRefusal {
+  kAuthentication,  // the handshake failed: an identity not from our identity CA, a bad signature
+  kPermissions,     // the peer's permissions are not signed by our permissions CA, or grant no join
+  kEndpoint,        // a remote reader or writer refused: protection mismatch, unsecured, not granted
+};
+
+[[nodiscard]] const char* refusal_name(SecurityRefusal r) noexcept;
+
+// Pure: the refusal one Cyclone log message reports, if any. Messages that are not refusals -- among them
+// "Remote secure participant ... not allowed", which Cyclone logs when a peer's first announcement arrives
+// before its own handshake has finished and which the next announcement repairs -- give nullopt.
+[[nodiscard]] std::optional<SecurityRefusal> security_refusal_in(std::string_view cyclone_message) noexcept;
+
+struct SecurityRefusalCounts {
+  std::uint64_t authentication = 0, permissions = 0, endpoint = 0;
+  std::string last;  // the last refusal's message, as Cyclone logged it
+  [[nodiscard]] std::uint64_t total() const noexcept { return authentication + permissions + endpoint; }
+};
+
+// Installs the process-wide Cyclone log sink (idempotent; Participant does it). Lines go to spdlog at
+// the level Cyclone gave them.
+void install_cyclone_log_sink();
+
+// The refusals counted since the sink was installed (all participants of the process).
+[[nodiscard]] SecurityRefusalCounts security_refusals();
+
+// While a CapturedLog lives, the warning and error lines Cyclone logs are also collected (participant
+// creation puts them in its exception: Cyclone says why a plugin refused a file only in its log).
+class CapturedLog {
+ public:
+  CapturedLog();
+  ~CapturedLog();
+  CapturedLog(const CapturedLog&) = delete;
+  CapturedLog& operator=(const CapturedLog&) = delete;
+  [[nodiscard]] std::string text() const;
+};
+
+}  // namespace dive::dds
