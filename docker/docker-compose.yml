@@ -69,6 +69,10 @@ x-dive-service: &dive-service
     # what it needs. DIVE_REALTIME=1 with this file alone is refused by plant, autopilot and watchdog: exit 2,
     # "realtime mode needs CAP_SYS_NICE (docker: cap_add SYS_NICE, ulimit rtprio) ..." in their logs.
     DIVE_REALTIME: ${DIVE_REALTIME:-0}
+    # A bad or expired credential: the service says which file and why, leaves that in its heartbeat file and
+    # waits, so the container stays up and unhealthy with the reason (docker ps; docker inspect shows it)
+    # instead of being restarted forever by the policy below. Renew (docs/security.md), then restart it.
+    DIVE_HOLD_ON_CREDENTIAL_ERROR: "1"
     # config/cyclonedds.xml, then docker/cyclonedds.compose.xml on top: unicast discovery by service name, so a
     # container whose network is cut and restored (new interface) is found again; see that file. The first must
     # exist (the mount hides the image's copy). Without it, use the image's default:

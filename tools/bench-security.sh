@@ -11,8 +11,9 @@
 #    `plant`) at RATE_HZ for SAMPLES states; p50/p99, and the CPU time the autopilot used per sample.
 # 2. the whole vehicle in real time for SYSTEM_S wall seconds (dive-plant, dive-autopilot,
 #    dive-watchdog, dive-record, each with its own enclave): CPU % of each service from /proc.
-# Secure = a fresh keystore from tools/dive-keystore, governance as shipped (discovery and every
-# dive topic encrypted). Plain = DIVE_INSECURE=1.
+# Secure = a fresh keystore from tools/dive-keystore, governance as shipped (discovery and every dive topic
+# encrypted, submessage headers and liveliness signed). Unsigned = the same with
+# --metadata-protection NONE --liveliness-protection NONE (what signing costs). Plain = DIVE_INSECURE=1.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/dive/bench.sh"
 
@@ -29,20 +30,27 @@ svc="$B/services"
 latency="$B/bench/dds_loop_latency"
 ks="$tmp/keystore"
 bash tools/dive-keystore init "$ks" >/dev/null
+ks_unsigned="$tmp/keystore-unsigned"
+bash tools/dive-keystore init "$ks_unsigned" --metadata-protection NONE --liveliness-protection NONE >/dev/null
+MODES=(plain unsigned secure)
 ticks=$(getconf CLK_TCK)
 cpu_ticks() { awk '{print $14 + $15}' "/proc/$1/stat"; }  # utime + stime of a live process
 rss_kib() { awk '/^VmRSS:/ {print $2}' "/proc/$1/status"; }  # resident set of a live process
 
 # mode_env MODE ENCLAVE: the environment a process of that mode runs with.
 mode_env() {
-  if [[ $1 == plain ]]; then echo "DIVE_INSECURE=1"; else echo "DIVE_KEYSTORE=$ks DIVE_ENCLAVE=$2"; fi
+  case $1 in
+    plain) echo "DIVE_INSECURE=1" ;;
+    unsigned) echo "DIVE_KEYSTORE=$ks_unsigned DIVE_ENCLAVE=$2" ;;
+    *) echo "DIVE_KEYSTORE=$ks DIVE_ENCLAVE=$2" ;;
+  esac
 }
 
 echo "== machine: $(nproc) vCPU $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(. /etc/os-release && echo "$PRETTY_NAME"), load $(cut -d' ' -f1-3 /proc/loadavg)"
 echo "== commit $(git rev-parse --short HEAD 2>/dev/null || echo unknown), domain $DIVE_DOMAIN, $RUNS runs"
 results="$tmp/results.jsonl"
 for ((run = 1; run <= RUNS; run++)); do
-  for mode in plain secure; do
+  for mode in "${MODES[@]}"; do
     # 1. latency
     env $(mode_env $mode autopilot) "$svc/dive-autopilot/dive-autopilot" >"$tmp/ap.log" 2>&1 &
     ap=$!; pids+=("$ap")
@@ -89,21 +97,23 @@ import json, statistics, sys
 rows = [json.loads(l) for l in open(sys.argv[1])]
 def stats(xs):
     return f"{min(xs):.1f} | {statistics.median(xs):.1f} | {max(xs):.1f}"
-by = {m: [r for r in rows if r["mode"] == m] for m in ("plain", "secure")}
-print("\n| metric | plain min | median | max | secure min | median | max |")
-print("|---|---|---|---|---|---|---|")
+modes = ("plain", "unsigned", "secure")
+by = {m: [r for r in rows if r["mode"] == m] for m in modes}
+print("\n| metric | " + " | ".join(f"{m} min | median | max" for m in modes) + " |")
+print("|---|" + "---|---|---|" * len(modes))
+def row(label, value):
+    print(f"| {label} | " + " | ".join(stats([value(r) for r in by[m]]) for m in modes) + " |")
 for key, label in (("p50", "state->command p50 (us)"), ("p99", "state->command p99 (us)")):
-    print(f"| {label} | {stats([r['latency']['latency_us'][key] for r in by['plain']])} | {stats([r['latency']['latency_us'][key] for r in by['secure']])} |")
-print(f"| autopilot CPU per sample (us) | {stats([r['autopilot_cpu_us_per_sample'] for r in by['plain']])} | "
-      f"{stats([r['autopilot_cpu_us_per_sample'] for r in by['secure']])} |")
+    row(label, lambda r, key=key: r["latency"]["latency_us"][key])
+row("autopilot CPU per sample (us)", lambda r: r["autopilot_cpu_us_per_sample"])
 for s in ("plant", "autopilot", "watchdog", "record"):
-    print(f"| CPU % dive-{s}, whole vehicle real time | {stats([r['cpu_percent'][s] for r in by['plain']])} | "
-          f"{stats([r['cpu_percent'][s] for r in by['secure']])} |")
-ratio = statistics.median(r["latency"]["latency_us"]["p50"] for r in by["secure"]) / statistics.median(
-    r["latency"]["latency_us"]["p50"] for r in by["plain"])
+    row(f"CPU % dive-{s}, whole vehicle real time", lambda r, s=s: r["cpu_percent"][s])
 for s in ("plant", "autopilot", "watchdog", "record"):
-    print(f"| RSS dive-{s} at the window's end (MiB) | {stats([r['rss_kib'][s] / 1024 for r in by['plain']])} | "
-          f"{stats([r['rss_kib'][s] / 1024 for r in by['secure']])} |")
-print(f"\nratio secure/plain p50 (medians): {ratio:.2f}x (target <= 1.5x: {'met' if ratio <= 1.5 else 'MISSED'})")
+    row(f"RSS dive-{s} at the window's end (MiB)", lambda r, s=s: r["rss_kib"][s] / 1024)
+def p50(m):
+    return statistics.median(r["latency"]["latency_us"]["p50"] for r in by[m])
+for m in ("unsigned", "secure"):
+    ratio = p50(m) / p50("plain")
+    print(f"ratio {m}/plain p50 (medians): {ratio:.2f}x (target <= 1.5x: {'met' if ratio <= 1.5 else 'MISSED'})")
 print(json.dumps({"runs": rows}))  # the per-run figures, for bench/run
 EOF

@@ -254,6 +254,7 @@ void set_security_properties(dds_qos_t* qos, const SecurityOptions& o) {
       {DDS_SEC_PROP_ACCESS_PERMISSIONS, file_uri(dir / kPermissions)},
   };
   for (const auto& [name, value] : props) dds_qset_prop(qos, name, value.c_str());
+  if (!o.trusted_ca_dir.empty()) dds_qset_prop(qos, DDS_SEC_PROP_ACCESS_TRUSTED_CA_DIR, o.trusted_ca_dir.c_str());
 }
 
 std::int64_t identity_not_after_unix_s(const SecurityOptions& o) {

@@ -19,6 +19,10 @@ struct SecurityOptions {
   std::string keystore_dir;  // the keystore root (holds enclaves/<name>/...); absolute once resolved
   std::string enclave;       // the identity's name, e.g. "plant"
   bool insecure = false;     // explicit opt-out: no DDS Security at all (logged loudly)
+  // Optional: a directory of further identity CA certificates whose peers this participant also accepts
+  // (Cyclone's dds.sec.auth.trusted_ca_dir, e.g. while moving to a new identity CA). With it, the enclave's
+  // own identity CA must be one of them. Empty: only the enclave's identity CA.
+  std::string trusted_ca_dir;
 };
 
 // A credential problem: what() names the file and the reason. A kind of configuration error, so

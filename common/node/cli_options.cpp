@@ -4,6 +4,9 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <pthread.h>
+
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -87,6 +90,10 @@ void add_common_options(CLI::App& app, CommonOptions& o) {
   app.add_flag_function("--insecure", [&o](std::int64_t n) { o.insecure = n > 0; },
                         "Run WITHOUT DDS Security: anyone on the network can command the vehicle")
       ->envname("DIVE_INSECURE");
+  app.add_flag("--hold-on-credential-error", o.hold_on_credential_error,
+               "On a bad or expired credential, put the reason in the heartbeat file and wait for SIGTERM before "
+               "exiting 2 (a container then shows it unhealthy instead of restarting it forever)")
+      ->envname("DIVE_HOLD_ON_CREDENTIAL_ERROR");
 }
 
 // Logs go to stderr: stdout is the programs' data (divectl --json, a bench's JSON line), and a warning
@@ -111,7 +118,7 @@ SecurityIdentity security_identity(const CommonOptions& o) {
   id.insecure = o.insecure.value_or(false);
   if (id.insecure) return id;
   id.enclave = o.enclave;
-  id.not_after_unix_s = dds::identity_not_after_unix_s({o.keystore.value_or(""), o.enclave, false});
+  id.not_after_unix_s = dds::identity_not_after_unix_s({o.keystore.value_or(""), o.enclave, false, ""});
   id.warning_days = load_security_params(o.config_dir).expiry_warning_s / kSecondsPerDay;
   return id;
 }
@@ -142,6 +149,25 @@ dds::Participant make_participant(const CommonOptions& o, const std::string& def
   return dds::Participant(o.domain, security_options(o, default_enclave));
 }
 
+namespace {
+// Blocks SIGTERM and SIGINT and waits for one. Called before any thread exists, so no thread takes them.
+void hold_refused(const CommonOptions& o, const std::string& why) {
+  if (!o.heartbeat_file.empty()) {
+    if (const auto error = write_refusal(o.heartbeat_file, why); !error.empty())
+      std::cerr << "cannot leave the reason in the heartbeat file: " << error << '\n';
+  }
+  std::cerr << "holding (--hold-on-credential-error): fix the credentials (dive-keystore check / renew), then "
+               "restart; exits 2 on SIGTERM\n";
+  sigset_t stop;
+  sigemptyset(&stop);
+  sigaddset(&stop, SIGTERM);
+  sigaddset(&stop, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &stop, nullptr);
+  int signal = 0;
+  (void)sigwait(&stop, &signal);
+}
+}  // namespace
+
 int check_security(CommonOptions& o, const std::string& default_enclave, const std::string& program) {
   try {
     const auto s = security_options(o, default_enclave);
@@ -154,6 +180,7 @@ int check_security(CommonOptions& o, const std::string& default_enclave, const s
     return 0;
   } catch (const config::ConfigError& e) {  // dds::SecurityError, or a bad services.yaml 'security' key
     std::cerr << program << ": " << e.what() << '\n';
+    if (o.hold_on_credential_error) hold_refused(o, program + ": " + e.what());
   }
   return kExitBadCredentials;
 }

@@ -41,6 +41,10 @@ struct CommonOptions {
   std::optional<std::string> keystore;  // DIVE_KEYSTORE: keystore root (tools/dive-keystore init DIR)
   std::string enclave;                  // DIVE_ENCLAVE; empty = the program's own (plant, operator, ...)
   std::optional<bool> insecure;         // DIVE_INSECURE: run without DDS Security (loudly logged)
+  // DIVE_HOLD_ON_CREDENTIAL_ERROR: a refused credential (check_security) leaves the reason in the heartbeat
+  // file and waits for SIGTERM before exiting 2, instead of exiting at once: under a restart policy
+  // (compose) the container then stays up and unhealthy with the reason, instead of restarting forever.
+  bool hold_on_credential_error = false;
 };
 
 // Call before adding subcommands: they inherit the fall-through and the --help footer.
@@ -61,7 +65,8 @@ dds::SecurityOptions security_options(const CommonOptions& o, const std::string&
 // For mains, right after parsing: resolves and validates the security options before anything else
 // starts (a bad credential is reported on stderr as "<program>: <file>: <reason>"; returns 2) and
 // stores the result in `o` (absolute keystore, enclave, insecure), so make_participant(o) needs no
-// further look-ups. Returns 0 when fine. Use as:
+// further look-ups. With o.hold_on_credential_error, a refusal first waits for SIGTERM or SIGINT. Returns 0
+// when fine. Use as:
 //   if (const int rc = dive::node::check_security(common, "plant", "dive-plant")) return rc;
 int check_security(CommonOptions& o, const std::string& default_enclave, const std::string& program);
 // What a program that passed check_security runs as: its identity and when it expires, or insecure.

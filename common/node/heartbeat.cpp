@@ -17,6 +17,7 @@ namespace dive::node {
 
 namespace {
 constexpr std::string_view kMagic = "dive-heartbeat ";
+constexpr std::string_view kRefusedMagic = "dive-refused ";
 
 std::int64_t wall_clock_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
@@ -73,6 +74,15 @@ bool heartbeat_due(std::optional<Heartbeat::Clock::time_point> last, Heartbeat::
   return !last || now < *last || now - *last >= min_interval;
 }
 
+std::string format_refusal(std::string_view why) {
+  std::string line(why);
+  for (char& c : line)
+    if (c == '\n') c = ' ';  // one line: the checker prints it as it is
+  return std::string(kRefusedMagic) + line + '\n';
+}
+
+std::string write_refusal(const std::string& path, std::string_view why) { return write_atomically(path, format_refusal(why)); }
+
 std::string format_heartbeat(std::int64_t wall_ns, long pid, std::uint64_t beats, std::string_view security_line) {
   std::ostringstream o;
   o << kMagic << wall_ns << ' ' << pid << ' ' << beats << '\n';
@@ -91,6 +101,11 @@ std::optional<std::int64_t> parse_heartbeat(std::string_view content) noexcept {
 }
 
 HeartbeatCheck check_heartbeat_content(std::string_view content, double max_age_s, std::int64_t now_wall_ns) {
+  if (content.substr(0, kRefusedMagic.size()) == kRefusedMagic) {
+    auto why = content.substr(kRefusedMagic.size());
+    while (!why.empty() && why.back() == '\n') why.remove_suffix(1);
+    return {false, "refused to start: " + std::string(why)};
+  }
   const auto stamp = parse_heartbeat(content);
   if (!stamp) return {false, "not a heartbeat file (expected \"dive-heartbeat <wall_ns> ...\")"};
   const double age_s = static_cast<double>(now_wall_ns - *stamp) * 1e-9;

@@ -66,4 +66,11 @@ struct HeartbeatCheck {
                                                      std::int64_t now_wall_ns);
 [[nodiscard]] HeartbeatCheck check_heartbeat_file(const std::string& path, double max_age_s, std::int64_t now_wall_ns);
 
+// A program that refused to start (bad or expired credentials) and holds instead of exiting, so that a
+// restart policy does not restart it forever, leaves "dive-refused <why>\n" in its heartbeat file: the
+// healthcheck is then unhealthy and says why, whatever the file's age.
+[[nodiscard]] std::string format_refusal(std::string_view why);
+// Writes format_refusal(why) to `path` as a beat is written; "" when done, else what failed.
+[[nodiscard]] std::string write_refusal(const std::string& path, std::string_view why);
+
 }  // namespace dive::node

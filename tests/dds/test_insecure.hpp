@@ -9,6 +9,6 @@
 
 namespace dive::dds::test {
 
-inline const SecurityOptions kInsecure{.keystore_dir = "", .enclave = "", .insecure = true};
+inline const SecurityOptions kInsecure{.keystore_dir = "", .enclave = "", .insecure = true, .trusted_ca_dir = ""};
 
 }  // namespace dive::dds::test

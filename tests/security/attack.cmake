@@ -19,3 +19,14 @@ add_test(NAME security_insider
                  --keystore ${DIVE_TEST_KEYSTORE} --intruder $<TARGET_FILE:intruder>)
 set_tests_properties(security_insider PROPERTIES TIMEOUT 400 LABELS "security;failover" RUN_SERIAL TRUE
                      FIXTURES_REQUIRED keystore ENVIRONMENT "DIVE_KEYSTORE=${DIVE_TEST_KEYSTORE}")
+
+# Remote rejection: insiders whose enclaves pass their own checks (a grant of a foreign permissions CA, an
+# identity of a foreign CA, a governance without write checks); remote_rejection_test.py asserts the vehicle's
+# services refused each (no match, nothing applied) and counted it.
+add_test(NAME security_remote_rejection
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/remote_rejection_test.py
+                 --bin-dir ${PROJECT_BINARY_DIR}/services --config ${PROJECT_SOURCE_DIR}/config
+                 --keystore ${DIVE_TEST_KEYSTORE} --intruder $<TARGET_FILE:intruder>
+                 --keystore-tool ${DIVE_KEYSTORE_TOOL})
+set_tests_properties(security_remote_rejection PROPERTIES TIMEOUT 400 LABELS "security;failover" RUN_SERIAL TRUE
+                     FIXTURES_REQUIRED keystore ENVIRONMENT "DIVE_KEYSTORE=${DIVE_TEST_KEYSTORE}")

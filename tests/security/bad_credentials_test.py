@@ -11,6 +11,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
 from dive.harness import argument_parser, service_env  # noqa: E402
@@ -174,8 +175,43 @@ def case_bad_config_key(c):
     expect_refused(c, "dive-plant", [], path, "security.insecure: 'maybe' must be true or false", env=dict(c.env, DIVE_CONFIG=config))
 
 
+def case_expired_holds_with_the_reason_in_the_healthcheck(c):
+    """Under compose (DIVE_HOLD_ON_CREDENTIAL_ERROR=1) an expired identity does not exit into a restart loop: the
+    service names the file, leaves the reason in its heartbeat file, so that dive-health is unhealthy and says
+    why, and waits; SIGTERM (docker stop) then ends it with exit 2."""
+    c.tool("make-bad", c.ks, "expired", "lapsed", "--role", "operator")
+    beat = os.path.join(c.work, "lapsed-heartbeat")
+    exe = os.path.join(c.args.bin_dir, "dive-plant", "dive-plant")
+    p = subprocess.Popen([exe, "--keystore", c.ks, "--enclave", "lapsed", "--max-steps", PLANT_STEPS],
+                         env=dict(c.env, DIVE_HOLD_ON_CREDENTIAL_ERROR="1", DIVE_HEARTBEAT_FILE=beat),
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        health = os.path.join(c.args.bin_dir, "dive-health", "dive-health")
+        deadline = time.monotonic() + RUN_TIMEOUT_S
+        while not os.path.exists(beat):  # the file is written before the hold begins
+            assert p.poll() is None, f"dive-plant exited {p.returncode} instead of holding: {p.communicate()}"
+            assert time.monotonic() < deadline, "no refusal in the heartbeat file"
+            try:  # wakes at once if it exits; else looks at the file again
+                p.wait(timeout=0.05)
+            except subprocess.TimeoutExpired:
+                pass
+        h = subprocess.run([health, beat, "--max-age-s", "2"], capture_output=True, text=True, timeout=RUN_TIMEOUT_S)
+        assert h.returncode == 1, f"dive-health exit {h.returncode}: {h.stdout}"
+        file_part = os.path.join(c.enclave("lapsed"), "cert.pem")
+        assert "refused to start" in h.stdout and file_part in h.stdout and "expired" in h.stdout, h.stdout
+        assert p.poll() is None, "dive-plant must hold, not exit"
+        p.terminate()
+        _, err = p.communicate(timeout=RUN_TIMEOUT_S)
+        assert p.returncode == EXIT_BAD_CREDENTIALS, f"exit {p.returncode} after SIGTERM"
+        assert file_part in err and "expired" in err, err
+    finally:
+        if p.poll() is None:
+            p.kill()
+            p.wait()
+
+
 CASES = [case_bad_config_key, case_missing_keystore, case_missing_file, case_expired, case_wrong_ca, case_foreign_permissions,
-         case_cyclone_refuses, case_insecure, case_valid_starts]
+         case_cyclone_refuses, case_insecure, case_valid_starts, case_expired_holds_with_the_reason_in_the_healthcheck]
 
 
 def main():

@@ -12,9 +12,13 @@
 //
 //   intruder [--domain D --vehicle V --config DIR --keystore K --enclave E | --insecure] [--duration-s 10]
 //            [--rate-hz 20] [--command-strength 1000] [--command-partition P] [--only ATTACK]
+//            [--trusted-ca-dir DIR]
 //
 // The command writer is in the watchdog's partition unless --command-partition names another ("" the
 // autopilot's): with the autopilot's own enclave that is the insider who claims the watchdog's priority.
+//
+// --trusted-ca-dir: identity CAs this participant accepts besides its own (an identity of a foreign CA that
+// still accepts the vehicle's peers, so that the vehicle's side, not this one, has to refuse the handshake).
 //
 // Each attack's writer may be refused by this participant's own access control (a valid identity
 // without write permission): that is reported as "denied" and the others go on. Prints one JSON line
@@ -95,11 +99,16 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--command-partition", command_partition,
                  "Partition of the command writer (\"\": the autopilot's default one; default: the watchdog's)");
+  std::string trusted_ca_dir;
+  app.add_option("--trusted-ca-dir", trusted_ca_dir, "Identity CAs accepted besides the enclave's own")
+      ->check(CLI::ExistingDirectory);
   CLI11_PARSE(app, argc, argv);
   dive::node::apply_logging(o);
   try {
     const auto qos = dds::load_qos_profiles(o.config_dir + "/qos.yaml");
-    auto participant = dive::node::make_participant(o, "operator");  // --enclave picks the identity
+    auto security = dive::node::security_options(o, "operator");  // --enclave picks the identity
+    security.trusted_ca_dir = trusted_ca_dir;
+    dds::Participant participant(o.domain, security);
     auto state_topic = dds::make_topic<dive_VehicleState>(participant, qos);
     // Only the topics of the attacks made: an identity may not even create the topics it has no grant for.
     const auto wanted = [&](const char* attack) { return only.empty() || only == attack; };

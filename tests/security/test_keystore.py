@@ -269,14 +269,57 @@ def test_governance():
     assert rule.find("allow_unauthenticated_participants").text == "false"
     assert rule.find("enable_join_access_control").text == "true"
     assert rule.find("discovery_protection_kind").text == "ENCRYPT"
+    # Liveliness messages and submessage headers signed: nobody without the session keys forges them.
+    assert rule.find("liveliness_protection_kind").text == "SIGN"
     rules = {r.find("topic_expression").text: r for r in rule.iter("topic_rule")}
     for t in TOPICS + ["*"]:
         r = rules[t]
         assert r.find("enable_read_access_control").text == "true", t
         assert r.find("enable_write_access_control").text == "true", t
+        assert r.find("enable_liveliness_protection").text == "true", t
         assert r.find("data_protection_kind").text == "ENCRYPT", t
-        assert r.find("metadata_protection_kind").text == "NONE", t
+        assert r.find("metadata_protection_kind").text == "SIGN", t
     assert list(rules)[-1] == "*"  # the catch-all last: Cyclone takes the first match
+
+
+def test_init_protection_options():
+    ks = os.path.join(tmp_dir("dive-ks-unsigned-"), "ks")
+    run("init", ks, "--metadata-protection", "NONE", "--liveliness-protection", "NONE")
+    rule = ET.parse(os.path.join(ks, "public", "governance.xml")).getroot().find("domain_access_rules/domain_rule")
+    assert rule.find("liveliness_protection_kind").text == "NONE"
+    assert {r.find("metadata_protection_kind").text for r in rule.iter("topic_rule")} == {"NONE"}
+    assert {r.find("enable_liveliness_protection").text for r in rule.iter("topic_rule")} == {"false"}
+    r = run("init", os.path.join(tmp_dir("dive-ks-bad-"), "ks"), "--metadata-protection", "HMAC", expect=1)
+    assert "NONE, SIGN or ENCRYPT" in r.stderr
+
+
+def test_export_holds_the_enclaves_and_no_ca_keys():
+    ks = fresh_keystore()
+    out = os.path.join(tmp_dir("dive-ks-export-"), "vehicle")
+    run("export", ks, out, "plant", "autopilot")
+    assert sorted(os.listdir(out)) == ["enclaves", "public"]
+    assert sorted(os.listdir(os.path.join(out, "enclaves"))) == ["autopilot", "plant"]
+    assert not [f for _, _, files in os.walk(out) for f in files if f.endswith(".key.pem")]
+    run("check", out)                                   # usable as it is
+    r = run("rotate", out, "plant", expect=1)           # but no CA key to extend it with
+    assert "not a keystore" in r.stderr
+    run("export", ks, out, "nosuch", expect=1)
+
+
+REMOTE_BAD = {  # make-bad kind -> the write its own library must allow (role autopilot, or recorder)
+    "remote-foreign-permissions-ca": f"w:{COMMAND}=allow",
+    "remote-foreign-identity-ca": f"w:{COMMAND}=allow",
+    "remote-ungranted": f"w:{COMMAND}=allow",
+}
+
+
+def test_remote_bad_enclaves_pass_their_own_checks_and_fail_ours():
+    for kind, write in REMOTE_BAD.items():
+        ks = fresh_keystore()
+        run("make-bad", ks, kind, "insider")
+        run("check", ks, "insider", expect=2)  # not this keystore's credentials
+        rc, out = smoke(ks, "insider", [write])
+        assert rc == 0, f"{kind}: its own library refused it: rc {rc}\n{out}"
 
 
 def test_check_catches_tampering():

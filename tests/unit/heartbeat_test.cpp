@@ -3,6 +3,7 @@
 
 #include "node/credential_expiry.hpp"
 
+#include <algorithm>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -164,3 +165,15 @@ TEST(CredentialExpiry, HealthcheckShowsTheWarningAndFailsAnExpiredIdentity) {
 
 }  // namespace
 }  // namespace dive::node
+
+TEST(HeartbeatRefusal, AProgramHoldingOnABadCredentialIsUnhealthyAndSaysWhy) {
+  const std::string why = "dive-plant: /ks/enclaves/plant/cert.pem: expired (notAfter 2021-01-01)";
+  const auto content = dive::node::format_refusal(why + "\nsecond line");
+  EXPECT_EQ(std::count(content.begin(), content.end(), '\n'), 1) << "one line, as the checker prints it";
+  // Unhealthy at any age: a refusal is no heartbeat, and it must never pass for a fresh one.
+  for (const double max_age_s : {2.0, 3600.0}) {
+    const auto r = dive::node::check_heartbeat_content(content, max_age_s, 1'700'000'000'000'000'000);
+    EXPECT_FALSE(r.healthy);
+    EXPECT_NE(r.message.find("refused to start: " + why), std::string::npos) << r.message;
+  }
+}
