@@ -53,7 +53,7 @@ endif()
 if(TARGET dive_dds)
   add_library(dive_node node/wire.cpp node/service_config.cpp node/cli_options.cpp node/heartbeat.cpp
     node/version.cpp node/vehicle_dds.cpp node/fleet.cpp node/realtime.cpp node/recorder_wait.cpp
-    node/credential_expiry.cpp)
+    node/credential_expiry.cpp node/vehicle_grant.cpp)
   target_include_directories(dive_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   # --version (node/version.cpp): the header with the git revision, rewritten at every build when it changes.
   target_include_directories(dive_node PRIVATE ${DIVE_BUILD_INFO_DIR})

@@ -43,6 +43,7 @@ void sink(void*, const dds_log_data_t* d) {
   std::string line(d->message, d->size);  // the sink gets the text without Cyclone's line header
   while (!line.empty() && (line.back() == '\n' || line.back() == ' ')) line.pop_back();
   const auto refusal = security_refusal_in(line);
+  std::uint64_t refused = 0;
   {
     auto& s = state();
     const std::lock_guard lock(s.mutex);
@@ -57,14 +58,12 @@ void sink(void*, const dds_log_data_t* d) {
         case SecurityRefusal::kEndpoint: ++s.counts.endpoint; break;
       }
       s.counts.last = line;
+      refused = s.counts.total();
     }
   }
-  if (refusal)
-    spdlog::warn("DDS Security refused a remote peer ({}): {}", refusal_name(*refusal), line);
-  else if ((d->priority & (DDS_LC_FATAL | DDS_LC_ERROR)) != 0)
-    spdlog::error("cyclone: {}", line);
-  else
-    spdlog::warn("cyclone: {}", line);
+  // Cyclone's own tracing prints every line as configured (config/cyclonedds.xml Tracing: warnings to
+  // stderr); this adds the verdict and the count to a refusal's.
+  if (refusal) spdlog::warn("DDS Security refused a remote peer ({}), {} so far", refusal_name(*refusal), refused);
 }
 }  // namespace
 

@@ -1,9 +1,10 @@
 // What Cyclone DDS logs, read for DDS Security refusals. Cyclone refuses a remote participant or endpoint
 // (a failed handshake, permissions signed by another CA, a writer whose protection differs from the
 // reader's) without any status or callback: the only trace is a warning or error line in its log. Every
-// process therefore sends Cyclone's log through one sink that forwards each line to spdlog and counts
-// the refusals, so a service can report them (PlantStatus.security_refusals) instead of leaving them in
-// a log nobody reads.
+// process therefore sends Cyclone's log through one sink that counts the refusals, so a service can report
+// them (PlantStatus.security_refusals) instead of leaving them in a log nobody reads. Cyclone's own tracing
+// still prints its lines as configured (config/cyclonedds.xml: warnings and errors to stderr); the sink adds
+// one line per refusal with its kind and the count.
 #pragma once
 
 #include <cstdint>
@@ -32,8 +33,7 @@ struct SecurityRefusalCounts {
   [[nodiscard]] std::uint64_t total() const noexcept { return authentication + permissions + endpoint; }
 };
 
-// Installs the process-wide Cyclone log sink (idempotent; Participant does it). Lines go to spdlog at
-// the level Cyclone gave them.
+// Installs the process-wide Cyclone log sink (idempotent; Participant does it).
 void install_cyclone_log_sink();
 
 // The refusals counted since the sink was installed (all participants of the process).

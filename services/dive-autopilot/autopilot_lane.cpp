@@ -48,6 +48,14 @@ std::string AutopilotLane::reference_refusal(const dive_DepthReference& r, std::
   return reference_progress_.check(from.writer, from.instance, r.seq);
 }
 
+void AutopilotLane::refuse_reference(const dive_DepthReference& r, const std::string& why) {
+  ++rejected_;
+  last_reject_ = why;
+  rejected_request_id_ = r.request_id;
+  if (rejected_ == 1 || rejected_ % 100 == 0)
+    spdlog::warn("{}rejected reference request {}: {} ({} rejected so far)", log_prefix_, r.request_id, why, rejected_);
+}
+
 void AutopilotLane::on_reference(const dive_DepthReference& r, std::int64_t now_ns, SampleOrigin from) {
   if (const auto why = reference_refusal(r, now_ns, from); !why.empty()) {
     count_invalid("depth reference", why);

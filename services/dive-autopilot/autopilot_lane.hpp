@@ -50,6 +50,9 @@ class AutopilotLane {
   [[nodiscard]] const std::string& vehicle_id() const noexcept { return vehicle_id_; }
   // now_ns: this host's wall clock (ns since the epoch), what the stamps are held to.
   void on_reference(const dive_DepthReference& r, std::int64_t now_ns, SampleOrigin from);
+  // A request the node refused before the lane saw it (its writer's grant is not for this vehicle): counted
+  // and echoed like any rejected request.
+  void refuse_reference(const dive_DepthReference& r, const std::string& why);
   void on_mode(const dive_SupervisorEvent& e, std::int64_t now_ns, SampleOrigin from);
   // True when the state was answered: command() and status() then hold the answer, stamped now_ns.
   bool on_state(const dive_VehicleState& s, std::int64_t now_ns, SampleOrigin from);

@@ -29,7 +29,9 @@ AutopilotNode::AutopilotNode(const node::CommonOptions& common, const std::strin
       dds_(common),
       mode_reader_(dds_.reader(dds_.event)),
       state_reader_(node::sequenced_lockstep(dds_.qos) ? dds_.deep_reader(dds_.state) : dds_.reader(dds_.state)),
-      reference_reader_(dds_.reader(dds_.reference)),
+      reference_reader_(dds_.participant, dds_.reference,
+                        node::hearing_every_vehicle(dds::profile_for<dive_DepthReference>(dds_.qos))),
+      reference_writers_(reference_reader_.handle()),
       command_writer_(dds_.writer(dds_.command)),
       status_writer_(dds_.writer(dds_.status)),
       waitset_(dds_.participant),
@@ -140,7 +142,12 @@ void AutopilotNode::take_references_locked() {
   const auto now_ns = dds::wall_clock_ns();
   const auto rc = references_.take_each(reference_reader_.handle(), [&](const dive_DepthReference& r,
                                                                         const dds_sample_info_t& info) {
-    if (auto* lane = lane_for(r.vehicle_id, sizeof r.vehicle_id)) lane->on_reference(r, now_ns, origin_of(info));
+    auto* lane = lane_for(r.vehicle_id, sizeof r.vehicle_id);
+    if (lane == nullptr) return;
+    if (const auto why = reference_writers_.refusal(info.publication_handle, lane->vehicle_id()); !why.empty())
+      lane->refuse_reference(r, why);
+    else
+      lane->on_reference(r, now_ns, origin_of(info));
   });
   if (rc < 0) count_take_error(rc, "dive/depth_reference");
 }

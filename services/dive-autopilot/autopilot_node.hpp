@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "autopilot_lane.hpp"
+#include "node/vehicle_grant.hpp"
 #include "config/config_loader.hpp"
 #include "control/depth_autopilot.hpp"
 #include "dds/dive_topics.hpp"
@@ -89,6 +90,7 @@ class AutopilotNode {
   dds::Reader<dive_SupervisorEvent> mode_reader_;
   dds::Reader<dive_VehicleState> state_reader_;
   dds::Reader<dive_DepthReference> reference_reader_;
+  node::WriterPartitions reference_writers_;  // operators limited to some vehicles (node/vehicle_grant.hpp)
   dds::Writer<dive_HydroplaneCommand> command_writer_;
   dds::Writer<dive_AutopilotStatus> status_writer_;
   dds::WaitSet waitset_;

@@ -22,14 +22,18 @@
 #include "dds/reader.hpp"
 #include "dds/strings.hpp"
 #include "dds/waitset.hpp"
+#include "node/vehicle_grant.hpp"
 
 namespace dive::record {
 
 // A recorder must not lose samples to its own history: keep every sample until it is written.
-// Every writer of a topic: for the commands, the autopilot's partition and the watchdog's.
+// Every writer of a topic: for the commands, the autopilot's partition and the watchdog's; for the operators'
+// requests, the default partition and every vehicle's.
 template <typename T>
-const dds::QosProfile& observer_profile(const dds::QosProfiles& qos) {
+dds::QosProfile observer_profile(const dds::QosProfiles& qos) {
   if constexpr (std::is_same_v<T, dive_HydroplaneCommand>) return dds::find_profile(qos, "command_observer");
+  else if constexpr (std::is_same_v<T, dive_DepthReference> || std::is_same_v<T, dive_OperatorRequest>)
+    return node::hearing_every_vehicle(dds::profile_for<T>(qos));
   else return dds::profile_for<T>(qos);
 }
 

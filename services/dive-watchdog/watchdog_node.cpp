@@ -53,7 +53,9 @@ WatchdogNode::WatchdogNode(const node::CommonOptions& common, const sim::SimConf
       request_topic_(dds::make_topic<dive_OperatorRequest>(dds_.participant, dds_.qos)),
       state_reader_(dds_.reader(dds_.state)),
       status_reader_(dds_.reader(dds_.status)),
-      request_reader_(dds_.reader(request_topic_)),
+      request_reader_(dds_.participant, request_topic_,
+                      node::hearing_every_vehicle(dds::profile_for<dive_OperatorRequest>(dds_.qos))),
+      request_writers_(request_reader_.handle()),
       standby_writer_(dds_.writer(dds_.command, "command_backup")),
       override_writer_(dds_.writer(dds_.command, "command_override")),
       reference_writer_(dds_.writer(dds_.reference)),
@@ -179,7 +181,13 @@ void WatchdogNode::take_operator_requests() {
       continue;
     }
     if (r.data.kind != dive_OPERATOR_RESUME) continue;
-    if (auto* lane = lane_for(r.data.vehicle_id)) lane->request_resume();
+    auto* lane = lane_for(r.data.vehicle_id);
+    if (lane == nullptr) continue;
+    if (const auto why = request_writers_.refusal(r.info.publication_handle, lane->vehicle_id()); !why.empty()) {
+      invalid_.count("operator request", why);
+      continue;
+    }
+    lane->request_resume();
   }
 }
 

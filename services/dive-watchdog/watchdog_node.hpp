@@ -23,6 +23,7 @@
 #include "config/watchdog_config.hpp"
 #include "control/awake_clock.hpp"
 #include "dds/dive_topics.hpp"
+#include "node/vehicle_grant.hpp"
 #include "dds/reader.hpp"
 #include "dds/shutdown.hpp"
 #include "dds/waitset.hpp"
@@ -69,6 +70,7 @@ class WatchdogNode {
   dds::Reader<dive_VehicleState> state_reader_;
   dds::Reader<dive_AutopilotStatus> status_reader_;
   dds::Reader<dive_OperatorRequest> request_reader_;
+  node::WriterPartitions request_writers_;  // operators limited to some vehicles (node/vehicle_grant.hpp)
   dds::Writer<dive_HydroplaneCommand> standby_writer_;
   dds::Writer<dive_HydroplaneCommand> override_writer_;
   dds::Writer<dive_DepthReference> reference_writer_;

@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "commands.hpp"
+#include "node/vehicle_grant.hpp"
 #include "config/config_loader.hpp"
 #include "dds/qos_config.hpp"
 #include "dds/shutdown.hpp"
@@ -52,7 +53,9 @@ int depth_command(const node::CommonOptions& o, const DepthArgs& a) {
   const dds::Reader<dive_VehicleState> state_reader(s.participant, s.state_topic,
                                                     dds::find_profile(s.qos, "divectl_state"));
   auto ref_topic = dds::make_topic<dive_DepthReference>(s.participant, s.qos);
-  dds::Writer<dive_DepthReference> writer(s.participant, ref_topic, dds::profile_for<dive_DepthReference>(s.qos));
+  // In the vehicle's partition: an operator's grant may be limited to some vehicles (node/vehicle_grant.hpp).
+  dds::Writer<dive_DepthReference> writer(s.participant, ref_topic,
+                                          node::addressed_to(dds::profile_for<dive_DepthReference>(s.qos), o.vehicle_id));
   const auto discovery = std::chrono::duration_cast<dds::Duration>(
       std::chrono::duration<double>(cfg.cli.discovery_timeout_s));
   if (!writer.wait_for_readers(1, discovery)) {

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "node/vehicle_grant.hpp"
 #include "dds/strings.hpp"
 #include "dds/writer.hpp"
 #include "node/credential_expiry.hpp"
@@ -119,7 +120,8 @@ int status_command(const node::CommonOptions& o, bool json) {
 int resume_command(const node::CommonOptions& o) {
   Session s(o);
   auto topic = dds::make_topic<dive_OperatorRequest>(s.participant, s.qos);
-  dds::Writer<dive_OperatorRequest> writer(s.participant, topic, dds::profile_for<dive_OperatorRequest>(s.qos));
+  dds::Writer<dive_OperatorRequest> writer(s.participant, topic,
+                                           node::addressed_to(dds::profile_for<dive_OperatorRequest>(s.qos), o.vehicle_id));
   if (!writer.wait_for_readers(1, std::chrono::seconds(5))) {
     std::cerr << "divectl: no watchdog discovered on domain " << o.domain << '\n';
     return kNoAutopilot;

@@ -30,3 +30,12 @@ add_test(NAME security_remote_rejection
                  --keystore-tool ${DIVE_KEYSTORE_TOOL})
 set_tests_properties(security_remote_rejection PROPERTIES TIMEOUT 400 LABELS "security;failover" RUN_SERIAL TRUE
                      FIXTURES_REQUIRED keystore ENVIRONMENT "DIVE_KEYSTORE=${DIVE_TEST_KEYSTORE}")
+
+# Operators limited to vehicles and domains (dive-keystore add --vehicles --domains): vehicle_grant_test.py.
+add_test(NAME security_vehicle_grant
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/vehicle_grant_test.py
+                 --bin-dir ${PROJECT_BINARY_DIR}/services --config ${PROJECT_SOURCE_DIR}/config
+                 --keystore ${DIVE_TEST_KEYSTORE} --intruder $<TARGET_FILE:intruder>
+                 --keystore-tool ${DIVE_KEYSTORE_TOOL})
+set_tests_properties(security_vehicle_grant PROPERTIES TIMEOUT 400 LABELS "security;fleet" RUN_SERIAL TRUE
+                     FIXTURES_REQUIRED keystore ENVIRONMENT "DIVE_KEYSTORE=${DIVE_TEST_KEYSTORE}")

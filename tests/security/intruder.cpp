@@ -12,11 +12,13 @@
 //
 //   intruder [--domain D --vehicle V --config DIR --keystore K --enclave E | --insecure] [--duration-s 10]
 //            [--rate-hz 20] [--command-strength 1000] [--command-partition P] [--only ATTACK]
-//            [--trusted-ca-dir DIR]
+//            [--trusted-ca-dir DIR] [--reference-partition P]
 //
 // The command writer is in the watchdog's partition unless --command-partition names another ("" the
 // autopilot's): with the autopilot's own enclave that is the insider who claims the watchdog's priority.
 //
+// --reference-partition: the partition of the reference writer (default: the topic's profile, the default
+// partition): an operator granted "vehicle.sub1" only may write there a reference that names another vehicle.
 // --trusted-ca-dir: identity CAs this participant accepts besides its own (an identity of a foreign CA that
 // still accepts the vehicle's peers, so that the vehicle's side, not this one, has to refuse the handshake).
 //
@@ -99,6 +101,8 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--command-partition", command_partition,
                  "Partition of the command writer (\"\": the autopilot's default one; default: the watchdog's)");
+  std::optional<std::string> reference_partition;
+  app.add_option("--reference-partition", reference_partition, "Partition of the reference writer");
   std::string trusted_ca_dir;
   app.add_option("--trusted-ca-dir", trusted_ca_dir, "Identity CAs accepted besides the enclave's own")
       ->check(CLI::ExistingDirectory);
@@ -133,8 +137,10 @@ int main(int argc, char** argv) {
     if (command_partition) bought.partitions = command_partition->empty() ? std::vector<std::string>{}
                                                                           : std::vector<std::string>{*command_partition};
     Attack<dive_HydroplaneCommand> command(participant, &command_topic, bought, wanted("command"));
+    auto reference_profile = dds::profile_for<dive_DepthReference>(qos);
+    if (reference_partition) reference_profile.partitions = {*reference_partition};
     Attack<dive_DepthReference> reference(participant, reference_topic ? &*reference_topic : nullptr,
-                                          dds::profile_for<dive_DepthReference>(qos), wanted("reference"));
+                                          reference_profile, wanted("reference"));
     Attack<dive_AutopilotStatus> status(participant, status_topic ? &*status_topic : nullptr,
                                         dds::profile_for<dive_AutopilotStatus>(qos), wanted("status"));
     Attack<dive_SupervisorEvent> event(participant, event_topic ? &*event_topic : nullptr,

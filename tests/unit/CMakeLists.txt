@@ -110,6 +110,9 @@ if(TARGET dive_node)
                  DEFINITIONS DIVE_TEST_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
                              DIVE_TEST_PROJECT_VERSION="${PROJECT_VERSION}")
 
+  # Which vehicles an operator's request writer may address, by its partitions.
+  dive_add_gtest(vehicle_grant_test vehicle_grant_test.cpp LINK dive_node)
+
   # Issue 12: real-time mode's pure parts, the services.yaml 'realtime' section, thread-only scheduling.
   dive_add_gtest(realtime_test realtime_test.cpp LINK dive_node DEFINITIONS DIVE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 endif()
