@@ -12,8 +12,9 @@
 # 2. the whole vehicle in real time for SYSTEM_S wall seconds (dive-plant, dive-autopilot,
 #    dive-watchdog, dive-record, each with its own enclave): CPU % of each service from /proc.
 # Secure = a fresh keystore from tools/dive-keystore, governance as shipped (discovery and every dive topic
-# encrypted, submessage headers and liveliness signed). Unsigned = the same with
-# --metadata-protection NONE --liveliness-protection NONE (what signing costs). Plain = DIVE_INSECURE=1.
+# encrypted, every RTPS message and the liveliness messages signed). Unsigned = payloads encrypted only (what
+# signing costs). sign-encrypt = each submessage signed instead of each message. Plain = DIVE_INSECURE=1.
+#   BENCH_SECURITY_MODES="plain unsigned secure sign-encrypt" tools/bench-security.sh
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/dive/bench.sh"
 
@@ -28,22 +29,26 @@ bench_start bench-security 1 services/dive-plant/dive-plant services/dive-autopi
 export DIVE_LOG_LEVEL=warn DIVE_DOMAIN="${DIVE_CLAIMED_DOMAINS[0]}"
 svc="$B/services"
 latency="$B/bench/dds_loop_latency"
-ks="$tmp/keystore"
-bash tools/dive-keystore init "$ks" >/dev/null
-ks_unsigned="$tmp/keystore-unsigned"
-bash tools/dive-keystore init "$ks_unsigned" --metadata-protection NONE --liveliness-protection NONE >/dev/null
-MODES=(plain unsigned secure)
+# Each secured mode's keystore: the dive-keystore init options of its governance.
+declare -A MODE_GOVERNANCE=(
+  [secure]=""
+  [unsigned]="--rtps-protection NONE --liveliness-protection NONE --metadata-protection NONE --data-protection ENCRYPT"
+  [sign-encrypt]="--rtps-protection NONE --metadata-protection SIGN --data-protection ENCRYPT"
+)
+read -ra MODES <<<"${BENCH_SECURITY_MODES:-plain unsigned secure}"   # plain and any of MODE_GOVERNANCE
+for mode in "${MODES[@]}"; do
+  [[ $mode == plain ]] && continue
+  [[ -v MODE_GOVERNANCE[$mode] ]] || { echo "bench-security: unknown mode $mode" >&2; exit 1; }
+  # shellcheck disable=SC2086  # the options are words
+  bash tools/dive-keystore init "$tmp/keystore-$mode" ${MODE_GOVERNANCE[$mode]} >/dev/null
+done
 ticks=$(getconf CLK_TCK)
 cpu_ticks() { awk '{print $14 + $15}' "/proc/$1/stat"; }  # utime + stime of a live process
 rss_kib() { awk '/^VmRSS:/ {print $2}' "/proc/$1/status"; }  # resident set of a live process
 
 # mode_env MODE ENCLAVE: the environment a process of that mode runs with.
 mode_env() {
-  case $1 in
-    plain) echo "DIVE_INSECURE=1" ;;
-    unsigned) echo "DIVE_KEYSTORE=$ks_unsigned DIVE_ENCLAVE=$2" ;;
-    *) echo "DIVE_KEYSTORE=$ks DIVE_ENCLAVE=$2" ;;
-  esac
+  if [[ $1 == plain ]]; then echo "DIVE_INSECURE=1"; else echo "DIVE_KEYSTORE=$tmp/keystore-$1 DIVE_ENCLAVE=$2"; fi
 }
 
 echo "== machine: $(nproc) vCPU $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(. /etc/os-release && echo "$PRETTY_NAME"), load $(cut -d' ' -f1-3 /proc/loadavg)"
@@ -97,7 +102,7 @@ import json, statistics, sys
 rows = [json.loads(l) for l in open(sys.argv[1])]
 def stats(xs):
     return f"{min(xs):.1f} | {statistics.median(xs):.1f} | {max(xs):.1f}"
-modes = ("plain", "unsigned", "secure")
+modes = list(dict.fromkeys(r["mode"] for r in rows))  # in the order run
 by = {m: [r for r in rows if r["mode"] == m] for m in modes}
 print("\n| metric | " + " | ".join(f"{m} min | median | max" for m in modes) + " |")
 print("|---|" + "---|---|---|" * len(modes))
@@ -112,7 +117,7 @@ for s in ("plant", "autopilot", "watchdog", "record"):
     row(f"RSS dive-{s} at the window's end (MiB)", lambda r, s=s: r["rss_kib"][s] / 1024)
 def p50(m):
     return statistics.median(r["latency"]["latency_us"]["p50"] for r in by[m])
-for m in ("unsigned", "secure"):
+for m in modes[1:]:
     ratio = p50(m) / p50("plain")
     print(f"ratio {m}/plain p50 (medians): {ratio:.2f}x (target <= 1.5x: {'met' if ratio <= 1.5 else 'MISSED'})")
 print(json.dumps({"runs": rows}))  # the per-run figures, for bench/run

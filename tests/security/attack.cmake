@@ -39,3 +39,9 @@ add_test(NAME security_vehicle_grant
                  --keystore-tool ${DIVE_KEYSTORE_TOOL})
 set_tests_properties(security_vehicle_grant PROPERTIES TIMEOUT 400 LABELS "security;fleet" RUN_SERIAL TRUE
                      FIXTURES_REQUIRED keystore ENVIRONMENT "DIVE_KEYSTORE=${DIVE_TEST_KEYSTORE}")
+
+# Insecure mode visible on the wire: divectl status and watch against a stack run with DIVE_INSECURE=1.
+add_test(NAME security_insecure_visible
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/insecure_visible_test.py
+                 --bin-dir ${PROJECT_BINARY_DIR}/services --config ${PROJECT_SOURCE_DIR}/config)
+set_tests_properties(security_insecure_visible PROPERTIES TIMEOUT 300 LABELS "security;failover" RUN_SERIAL TRUE)

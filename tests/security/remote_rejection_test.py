@@ -72,9 +72,10 @@ def main(a):
         v.wait_mode("NOMINAL", 90)
         v.fly_to(TARGET_M, 200, "first manoeuvre")
         v.wait_for(lambda s: s.get("command_source") == "l1", 60, "the autopilot driving")
-        plant = v.status()["plant_status"]
-        assert plant["secured"] is True and plant["security_refusals"] == 0, \
-            f"the vehicle's own peers must never be refused: {plant}"
+        status = v.status()
+        plant = status["plant_status"]
+        assert status["insecure"] == [] and plant["secured"] is True, f"a secured stack: {status['insecure']}"
+        assert plant["security_refusals"] == 0, f"the vehicle's own peers must never be refused: {plant}"
         for name, kind, trusts_ours in CASES:
             enclave = f"insider-{name}"
             made = subprocess.run(["bash", a.keystore_tool, "make-bad", keystore, kind, enclave],

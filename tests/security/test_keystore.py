@@ -269,7 +269,9 @@ def test_governance():
     assert rule.find("allow_unauthenticated_participants").text == "false"
     assert rule.find("enable_join_access_control").text == "true"
     assert rule.find("discovery_protection_kind").text == "ENCRYPT"
-    # Liveliness messages and submessage headers signed: nobody without the session keys forges them.
+    # Every RTPS message and the liveliness messages signed: nobody without the session keys forges a header,
+    # a heartbeat or a liveliness assertion.
+    assert rule.find("rtps_protection_kind").text == "SIGN"
     assert rule.find("liveliness_protection_kind").text == "SIGN"
     rules = {r.find("topic_expression").text: r for r in rule.iter("topic_rule")}
     for t in TOPICS + ["*"]:
@@ -278,16 +280,17 @@ def test_governance():
         assert r.find("enable_write_access_control").text == "true", t
         assert r.find("enable_liveliness_protection").text == "true", t
         assert r.find("data_protection_kind").text == "ENCRYPT", t
-        assert r.find("metadata_protection_kind").text == "SIGN", t
+        assert r.find("metadata_protection_kind").text == "NONE", t
     assert list(rules)[-1] == "*"  # the catch-all last: Cyclone takes the first match
 
 
 def test_init_protection_options():
     ks = os.path.join(tmp_dir("dive-ks-unsigned-"), "ks")
-    run("init", ks, "--metadata-protection", "NONE", "--liveliness-protection", "NONE")
+    run("init", ks, "--rtps-protection", "NONE", "--liveliness-protection", "NONE", "--metadata-protection", "SIGN")
     rule = ET.parse(os.path.join(ks, "public", "governance.xml")).getroot().find("domain_access_rules/domain_rule")
     assert rule.find("liveliness_protection_kind").text == "NONE"
-    assert {r.find("metadata_protection_kind").text for r in rule.iter("topic_rule")} == {"NONE"}
+    assert rule.find("rtps_protection_kind").text == "NONE"
+    assert {r.find("metadata_protection_kind").text for r in rule.iter("topic_rule")} == {"SIGN"}
     assert {r.find("enable_liveliness_protection").text for r in rule.iter("topic_rule")} == {"false"}
     r = run("init", os.path.join(tmp_dir("dive-ks-bad-"), "ks"), "--metadata-protection", "HMAC", expect=1)
     assert "NONE, SIGN or ENCRYPT" in r.stderr
