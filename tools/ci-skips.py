@@ -100,6 +100,7 @@ PREREQUISITES = [
     (r"integration_realtime_entered_with_capability",
      "CAP_SYS_NICE, and CAP_IPC_LOCK or an unlimited memlock limit", realtime_entry_caps),
     (r"RealtimeEnter\..*", f"CAP_SYS_NICE or RLIMIT_RTPRIO >= {UNIT_REALTIME_PRIORITY}", sched_fifo_allowed),
+    (r"security_liveliness_replay", "root (a raw AF_PACKET socket on lo)", lambda: os.geteuid() == 0),
 ]
 
 

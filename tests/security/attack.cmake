@@ -45,3 +45,10 @@ add_test(NAME security_insecure_visible
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/insecure_visible_test.py
                  --bin-dir ${PROJECT_BINARY_DIR}/services --config ${PROJECT_SOURCE_DIR}/config)
 set_tests_properties(security_insecure_visible PROPERTIES TIMEOUT 300 LABELS "security;failover" RUN_SERIAL TRUE)
+
+# A replayed announcement (SPDP, never protected) of a killed autopilot: the watchdog still goes BACKUP.
+add_test(NAME security_liveliness_replay
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/liveliness_replay_test.py
+                 --bin-dir ${PROJECT_BINARY_DIR}/services --config ${PROJECT_SOURCE_DIR}/config)
+set_tests_properties(security_liveliness_replay PROPERTIES TIMEOUT 400 LABELS "security;failover" RUN_SERIAL TRUE
+                     SKIP_RETURN_CODE 77 FIXTURES_REQUIRED keystore ENVIRONMENT "DIVE_KEYSTORE=${DIVE_TEST_KEYSTORE}")
