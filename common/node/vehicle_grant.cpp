@@ -44,22 +44,72 @@ std::optional<std::vector<std::string>> WriterPartitions::read(std::uint64_t pub
   return out;
 }
 
+WriterPartitions::WriterPartitions(dds_entity_t reader) : reader_(reader) {
+  listener_ = dds_create_listener(this);
+  dds_lset_subscription_matched(listener_, &WriterPartitions::on_subscription_matched);
+  (void)dds_set_listener(reader_, listener_);
+  // Writers matched before the listener: asked now.
+  std::vector<dds_instance_handle_t> handles(64);
+  dds_return_t n = dds_get_matched_publications(reader_, handles.data(), handles.size());
+  if (n > static_cast<dds_return_t>(handles.size())) {
+    handles.resize(static_cast<std::size_t>(n));
+    n = dds_get_matched_publications(reader_, handles.data(), handles.size());
+  }
+  if (n < 0) return;
+  handles.resize(std::min(handles.size(), static_cast<std::size_t>(n)));
+  const std::lock_guard lock(mutex_);
+  for (const auto handle : handles) remember(handle);
+}
+
+WriterPartitions::~WriterPartitions() {
+  (void)dds_set_listener(reader_, nullptr);  // a reader already deleted has no listener left to run
+  dds_delete_listener(listener_);
+}
+
+void WriterPartitions::on_subscription_matched(dds_entity_t, dds_subscription_matched_status_t status, void* self) {
+  auto* w = static_cast<WriterPartitions*>(self);
+  if (status.current_count_change <= 0) return;  // an unmatch: the cached partitions stay for its queued samples
+  const std::lock_guard lock(w->mutex_);
+  w->remember(status.last_publication_handle);
+}
+
+void WriterPartitions::remember(std::uint64_t publication_handle) {
+  if (partitions_.count(publication_handle) != 0) return;
+  if (auto read_now = read(publication_handle)) {
+    if (partitions_.size() >= kMaxCachedWriters) prune();
+    partitions_.emplace(publication_handle, std::move(*read_now));
+  }
+}
+
+void WriterPartitions::prune() {
+  std::vector<dds_instance_handle_t> handles(partitions_.size() + 16);
+  const dds_return_t n = dds_get_matched_publications(reader_, handles.data(), handles.size());
+  if (n < 0) return;
+  handles.resize(std::min(handles.size(), static_cast<std::size_t>(n)));
+  for (auto it = partitions_.begin(); it != partitions_.end();) {
+    if (std::find(handles.begin(), handles.end(), it->first) == handles.end()) it = partitions_.erase(it);
+    else ++it;
+  }
+}
+
 std::string WriterPartitions::refusal(std::uint64_t publication_handle, std::string_view vehicle_id) {
-  auto it = partitions_.find(publication_handle);
+  const std::lock_guard lock(mutex_);
+  remember(publication_handle);  // not matched through the listener (a race at construction): ask now
+  const auto it = partitions_.find(publication_handle);
   if (it == partitions_.end()) {
-    auto read_now = read(publication_handle);
-    if (!read_now) {
-      ++refused_;
-      return "its writer's partitions could not be read (the writer is gone)";
-    }
-    if (partitions_.size() >= kMaxCachedWriters) partitions_.clear();  // re-read on demand: cheap, rare
-    it = partitions_.emplace(publication_handle, std::move(*read_now)).first;
+    ++refused_;
+    return "its writer's partitions could never be read (gone before it was seen)";
   }
   if (partitions_admit(it->second, vehicle_id)) return {};
   ++refused_;
   std::string list;
   for (const auto& p : it->second) list += (list.empty() ? "" : ", ") + p;
   return "its writer (partitions " + list + ") is not granted vehicle " + std::string(vehicle_id);
+}
+
+std::uint64_t WriterPartitions::refused() const {
+  const std::lock_guard lock(mutex_);
+  return refused_;
 }
 
 }  // namespace dive::node

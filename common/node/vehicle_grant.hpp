@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <map>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -33,21 +34,37 @@ inline constexpr std::string_view kVehiclePartitionPrefix = "vehicle.";
 [[nodiscard]] bool partitions_admit(const std::vector<std::string>& writer_partitions, std::string_view vehicle_id);
 
 // The partitions of each writer matched by one reader, read from its discovered QoS (never from a sample)
-// and cached per publication handle. Not thread-safe: the service loop that takes the samples asks.
+// and cached per publication handle. They are read when the writer matches (a subscription-matched listener
+// on `reader`), not only when its first sample is taken: a requester that writes, sees its sample
+// acknowledged and exits is often gone before the service takes the sample, and a gone writer's QoS can no
+// longer be asked for. The listener runs on a Cyclone thread, hence the mutex; it takes the reader's
+// subscription-matched status (a waitset on that status would no longer wake).
 class WriterPartitions {
  public:
-  explicit WriterPartitions(dds_entity_t reader) : reader_(reader) {}
-  // "" when the writer may address `vehicle_id`, else why not (its partitions, or that they could not be read:
-  // a writer gone before its first sample was taken).
+  explicit WriterPartitions(dds_entity_t reader);
+  ~WriterPartitions();  // removes the listener (waits for a running callback) before the state goes
+  WriterPartitions(const WriterPartitions&) = delete;
+  WriterPartitions& operator=(const WriterPartitions&) = delete;
+
+  // "" when the writer may address `vehicle_id`, else why not (its partitions, or that they could never be
+  // read).
   [[nodiscard]] std::string refusal(std::uint64_t publication_handle, std::string_view vehicle_id);
-  [[nodiscard]] std::uint64_t refused() const noexcept { return refused_; }
+  [[nodiscard]] std::uint64_t refused() const;
 
  private:
-  static constexpr std::size_t kMaxCachedWriters = 1024;  // a churn of short-lived divectl writers: bounded
+  // Bounds the cache against a churn of short-lived requesters: past this many entries, those of writers no
+  // longer matched are dropped (their samples were taken long ago).
+  static constexpr std::size_t kMaxCachedWriters = 1024;
+  static void on_subscription_matched(dds_entity_t reader, dds_subscription_matched_status_t status, void* self);
   std::optional<std::vector<std::string>> read(std::uint64_t publication_handle) const;
+  void remember(std::uint64_t publication_handle);  // mutex_ held
+  void prune();                                     // mutex_ held
+
   dds_entity_t reader_;
+  mutable std::mutex mutex_;
   std::map<std::uint64_t, std::vector<std::string>> partitions_;
   std::uint64_t refused_ = 0;
+  dds_listener_t* listener_ = nullptr;
 };
 
 }  // namespace dive::node
