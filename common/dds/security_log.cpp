@@ -28,7 +28,7 @@ constexpr std::array<std::pair<std::string_view, SecurityRefusal>, 12> kRefusalM
 
 struct SinkState {
   std::mutex mutex;
-  SecurityRefusalCounts counts;
+  std::uint64_t refusals = 0;
   int captures = 0;
   std::string captured;
 };
@@ -51,15 +51,7 @@ void sink(void*, const dds_log_data_t* d) {
       if (!s.captured.empty()) s.captured += "; ";
       s.captured += line;
     }
-    if (refusal) {
-      switch (*refusal) {
-        case SecurityRefusal::kAuthentication: ++s.counts.authentication; break;
-        case SecurityRefusal::kPermissions: ++s.counts.permissions; break;
-        case SecurityRefusal::kEndpoint: ++s.counts.endpoint; break;
-      }
-      s.counts.last = line;
-      refused = s.counts.total();
-    }
+    if (refusal) refused = ++s.refusals;
   }
   // Cyclone's own tracing prints every line as configured (config/cyclonedds.xml Tracing: warnings to
   // stderr); this adds the verdict and the count to a refusal's.
@@ -87,10 +79,10 @@ void install_cyclone_log_sink() {
   std::call_once(once, [] { dds_set_log_sink(&sink, nullptr); });
 }
 
-SecurityRefusalCounts security_refusals() {
+std::uint64_t security_refusals() {
   auto& s = state();
   const std::lock_guard lock(s.mutex);
-  return s.counts;
+  return s.refusals;
 }
 
 CapturedLog::CapturedLog() {

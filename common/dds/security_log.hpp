@@ -27,17 +27,12 @@ enum class SecurityRefusal {
 // before its own handshake has finished and which the next announcement repairs -- give nullopt.
 [[nodiscard]] std::optional<SecurityRefusal> security_refusal_in(std::string_view cyclone_message) noexcept;
 
-struct SecurityRefusalCounts {
-  std::uint64_t authentication = 0, permissions = 0, endpoint = 0;
-  std::string last;  // the last refusal's message, as Cyclone logged it
-  [[nodiscard]] std::uint64_t total() const noexcept { return authentication + permissions + endpoint; }
-};
-
 // Installs the process-wide Cyclone log sink (idempotent; Participant does it).
 void install_cyclone_log_sink();
 
-// The refusals counted since the sink was installed (all participants of the process).
-[[nodiscard]] SecurityRefusalCounts security_refusals();
+// The refusals counted since the sink was installed (all participants of the process); each is logged
+// with its kind.
+[[nodiscard]] std::uint64_t security_refusals();
 
 // While a CapturedLog lives, the warning and error lines Cyclone logs are also collected (participant
 // creation puts them in its exception: Cyclone says why a plugin refused a file only in its log).

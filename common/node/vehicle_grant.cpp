@@ -97,19 +97,12 @@ std::string WriterPartitions::refusal(std::uint64_t publication_handle, std::str
   remember(publication_handle);  // not matched through the listener (a race at construction): ask now
   const auto it = partitions_.find(publication_handle);
   if (it == partitions_.end()) {
-    ++refused_;
     return "its writer's partitions could never be read (gone before it was seen)";
   }
   if (partitions_admit(it->second, vehicle_id)) return {};
-  ++refused_;
   std::string list;
   for (const auto& p : it->second) list += (list.empty() ? "" : ", ") + p;
   return "its writer (partitions " + list + ") is not granted vehicle " + std::string(vehicle_id);
-}
-
-std::uint64_t WriterPartitions::refused() const {
-  const std::lock_guard lock(mutex_);
-  return refused_;
 }
 
 }  // namespace dive::node

@@ -49,7 +49,6 @@ class WriterPartitions {
   // "" when the writer may address `vehicle_id`, else why not (its partitions, or that they could never be
   // read).
   [[nodiscard]] std::string refusal(std::uint64_t publication_handle, std::string_view vehicle_id);
-  [[nodiscard]] std::uint64_t refused() const;
 
  private:
   // Bounds the cache against a churn of short-lived requesters: past this many entries, those of writers no
@@ -63,7 +62,6 @@ class WriterPartitions {
   dds_entity_t reader_;
   mutable std::mutex mutex_;
   std::map<std::uint64_t, std::vector<std::string>> partitions_;
-  std::uint64_t refused_ = 0;
   dds_listener_t* listener_ = nullptr;
 };
 

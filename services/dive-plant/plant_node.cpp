@@ -108,7 +108,7 @@ bool PlantNode::publish(PlantLane& lane) {
 }
 
 void PlantNode::publish_status(PlantLane& lane) {
-  lane.set_security(link_.participant.secure(), dds::security_refusals().total());
+  lane.set_security(link_.participant.secure(), dds::security_refusals());
   const auto& status = lane.status(dds::wall_clock_ns(), overruns_, Clock::now());
   lane.status_written(status_writer_.try_write(status), status_writer_.topic_name());
 }
